@@ -14,7 +14,7 @@ Examples
 
 from __future__ import annotations
 
-from . import errors, plot
+from . import errors, plot, studies
 from ._core import __version__
 from .crack import Crack, CrackGeometry
 from .dynamics import Response, load, simulate
@@ -46,6 +46,7 @@ __all__ = [
     "__version__",
     "errors",
     "plot",
+    "studies",
     "GearsimError",
     "Gear",
     "GearPair",

@@ -23,9 +23,13 @@ if TYPE_CHECKING:
     import matplotlib.axes
 
     from .dynamics import Response
+    from .signal import Decomposition
     from .stiffness import MeshStiffness, PairStiffness
+    from .studies import Study
+    from .timefrequency import MaxComponent, TimeFrequency
 
-__all__ = ["plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_response", "plot_spectrum"]
+__all__ = ["plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_response", "plot_spectrum",
+           "plot_waterfall", "plot_time_frequency", "plot_max_components", "plot_residual"]
 
 _SIGNAL_UNITS = {"": ("displacement", "m"), "_vel": ("velocity", "m/s"), "_acc": ("acceleration", "m/s$^2$")}
 
@@ -188,3 +192,157 @@ def plot_spectrum(
     ax.set_ylabel(f"amplitude{f' ({unit})' if unit else ''}")
     ax.grid(alpha=0.3)
     return ax
+
+
+def _study_label(study: Study, value: float) -> str:
+    from .studies import _label
+
+    return _label(study.parameter, value)
+
+
+def plot_waterfall(
+    study: Study,
+    ax: matplotlib.axes.Axes | None = None,
+    *,
+    fmin: float = 0.0,
+    fmax: float | None = None,
+    offset: float | None = None,
+) -> matplotlib.axes.Axes:
+    """Spectra of a :class:`~gearsim.studies.Study` stacked against its parameter (the
+    paper's Figs. 9, 10 and 13): row i is drawn ``i * offset`` higher and labelled with its
+    value.
+
+    Parameters
+    ----------
+    study : Study
+    fmin, fmax : float
+        Frequency range shown (Hz); default up to fs / 2.
+    offset : float, optional
+        Vertical step between rows, in the signal's unit; default 0.8 x the largest amplitude
+        shown, so the rows overlap a little, like a waterfall.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import gearsim
+    >>> ax = gearsim.studies.friction([0.0, 0.05], duration=0.03, transient=0.02).plot(fmax=5000.0)
+    >>> len(ax.get_yticks())
+    2
+    """
+    ax = _axes(ax)
+    f = study.frequency
+    top = fmax if fmax is not None else study.fs / 2
+    band = (f >= fmin) & (f <= top)
+    peak = float(study.amplitude[:, band].max()) if band.any() else 0.0
+    step = offset if offset is not None else (0.8 * peak if peak > 0 else 1.0)
+    for i, (value, a) in enumerate(zip(study.values, study.amplitude)):
+        ax.plot(f[band], a[band] + i * step, lw=0.7, color=f"C{i % 10}")
+    ax.set_yticks([i * step for i in range(len(study.values))],
+                  [_study_label(study, value) for value in study.values])
+    for k in range(1, int(top // study.mesh_frequency) + 1):
+        if k * study.mesh_frequency >= fmin:
+            ax.axvline(k * study.mesh_frequency, color="0.6", lw=0.5, ls=":")
+    ax.set_xlim(fmin, top)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_title(f"{study.signal} spectrum against {study.parameter.replace('_', ' ')}")
+    ax.grid(alpha=0.3, axis="x")
+    return ax
+
+
+def plot_time_frequency(
+    tfrs: Sequence[TimeFrequency],
+    *,
+    shared_scale: bool = True,
+    fmax: float | None = None,
+    cmap: str = "viridis",
+) -> Any:
+    """Images of several time-frequency representations side by side (the paper's Figs.
+    15-17), each normalised to its own maximum so CWT, SPWVD and S-transform share one colour
+    scale (0-1) when ``shared_scale`` (their absolute units differ).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, gearsim
+    >>> x = np.zeros(1000); x[[250, 750]] = 1.0
+    >>> st = gearsim.stransform(x, 20000.0, fmax=5000.0, hop=5)
+    >>> fig = gearsim.plot.plot_time_frequency([st, gearsim.spwvd(x, 20000.0, hop=5)])
+    >>> len(fig.axes)  # two images and their colour bars
+    4
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(tfrs), 1, figsize=(7.0, 2.6 * len(tfrs)), layout="constrained", squeeze=False)
+    for ax, tfr in zip(axes[:, 0], tfrs):
+        m = tfr.magnitude
+        if shared_scale:
+            m = m / m.max() if m.max() > 0 else m
+        mesh = ax.pcolormesh(tfr.t, tfr.f, m, shading="nearest", cmap=cmap,
+                             vmin=0.0 if shared_scale else None, vmax=1.0 if shared_scale else None)
+        fig.colorbar(mesh, ax=ax, label="|TFR| / max" if shared_scale else "|TFR|")
+        ax.set_ylabel("frequency (Hz)")
+        ax.set_title({"cwt": "CWT", "spwvd": "SPWVD", "stransform": "S-transform"}.get(tfr.kind, tfr.kind))
+        if fmax is not None:
+            ax.set_ylim(tfr.f[0], fmax)
+    axes[-1, 0].set_xlabel("time (s)")
+    return fig
+
+
+def plot_max_components(
+    components: Sequence[MaxComponent],
+    *,
+    expected_period: float | None = None,
+) -> Any:
+    """The maximum over frequency of each TFR against time with its peaks (the paper's Fig.
+    18), one panel per transform, with dotted lines every ``expected_period`` (s) from the
+    first peak (0.025 s: one revolution of the cracked pinion at 2400 rpm).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(components), 1, figsize=(7.0, 2.2 * len(components)), layout="constrained",
+                             squeeze=False, sharex=True)
+    for ax, m in zip(axes[:, 0], components):
+        m.plot(ax=ax, expected_period=expected_period)
+        ax.set_ylabel(f"max |{m.kind}|")
+        ax.set_xlabel("")
+    axes[-1, 0].set_xlabel("time (s)")
+    return fig
+
+
+def plot_residual(
+    d: Decomposition,
+    *,
+    rotation_frequency: float | None = None,
+    fmax: float | None = None,
+    unit: str = "",
+) -> Any:
+    """The residual signal of :func:`gearsim.residual` in time and frequency (the paper's
+    Fig. 12), with dotted lines once per revolution when ``rotation_frequency`` (Hz) is given.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    fig, (a0, a1) = plt.subplots(2, 1, figsize=(7.0, 5.0), layout="constrained")
+    t = np.arange(d.residual.size) / d.fs
+    a0.plot(t, d.residual, lw=0.7)
+    if rotation_frequency:
+        for k in range(int(t[-1] * rotation_frequency) + 1):
+            a0.axvline(k / rotation_frequency, color="0.6", lw=0.5, ls=":")
+    a0.set_xlabel("time (s)")
+    a0.set_ylabel(f"residual{f' ({unit})' if unit else ''}")
+    a0.grid(alpha=0.3)
+    plot_spectrum(d.residual, d.fs, ax=a1, fmax=fmax, unit=unit)
+    return fig
