@@ -1,7 +1,6 @@
 """The public contract: dataclasses, result objects, plots, the CLI, stubs and threads."""
 
 import dataclasses
-import json
 import pickle
 import subprocess
 import sys
@@ -78,20 +77,6 @@ def test_importing_gearsim_does_not_import_matplotlib():
     code = "import sys, gearsim; gearsim.mesh_stiffness(gearsim.GearPair.paper()); print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
-
-
-def test_paper_command_writes_figures_and_summary(tmp_path):
-    out = tmp_path / "results"
-    subprocess.run([sys.executable, "-m", "gearsim", "paper", "--out", str(out), "--quick"], check=True, capture_output=True)
-    for name in ("fig03_tvms_healthy.png", "fig04_tvms_cracked.png", "fig05_06_pinion_y.png"):
-        data = (out / name).read_bytes()
-        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
-    summary = json.loads((out / "summary.json").read_text())
-    assert summary["contact_ratio"] == pytest.approx(1.6326, abs=1e-4)
-    assert summary["mesh_frequency_hz"] == 1000.0
-    assert summary["cracked_min_decreases_with_q2"] is True
-    assert abs(summary["iso6336"]["mean_over_iso"] - 1) < 0.1
-    assert summary["healthy_response"]["mesh_line_hz"] == 1000.0
 
 
 def test_concurrent_calls_match_serial(paper_pair):

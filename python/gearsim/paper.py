@@ -1,117 +1,229 @@
-"""Reproduction of the paper's figures that the finished parts of gearsim can make.
+"""The paper, reproduced end to end: every figure (Figs. 3-18), ``summary.json`` and ``report.html``.
 
-So far: Fig. 3 (healthy TVMS over one mesh period), Fig. 4 (TVMS of one pinion revolution
-as the stage-2 crack depth q2 grows from 0.02 to 1.6 mm) and Figs. 5-6 (the healthy pinion's
-y displacement and velocity, and the spectrum), with the measured key numbers written to
-``summary.json``.
+Er-raoudi, Diany, Aissaoui & Mabrouki, "Nonlinear dynamic analysis and defect detection of
+gears" (JVE 2022). Each of the paper's statements about a figure becomes a :class:`Claim`: the
+statement, the number measured here, whether the measurement supports it, and a note where
+gearsim's corrected model differs from the printed equations.
+
+Choices (the paper does not give them):
+
+- Operating point: the paper's 2400 rpm (f_mesh = 1000 Hz, f_p = 40 Hz), 20 N m, mu = 0 and
+  b = 0 unless a figure varies them; friction runs use mu = 0.06.
+- Signals: the pinion's y (line of action) and x (friction direction) accelerations, recorded
+  as an anti-aliased 20 kHz acquisition (``output="measured"``): point samples would fold the
+  ~13 kHz mesh mode into the band (dynamics spec 10.4).
+- Records: whole hunting periods (0.15 s, 0.3 s in the full run) after 0.1 s of transient, so
+  40 Hz, 1000 Hz and every sideband k 1000 +- n 40 Hz fall on FFT bins.
+- Crack of the detection figures (11-18): pinion tooth 0, 45 deg, q2 = 0.8 mm (the middle of
+  the paper's Fig. 4 family). The time-frequency transforms analyse its residual signal
+  (mesh harmonics and shaft orders removed), where the once-per-revolution shock stands out.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from . import studies
 from .crack import Crack
-from .dynamics import simulate
 from .gears import GearPair
+from .signal import residual
 from .stiffness import iso6336_stiffness, mesh_stiffness
 from .system import System
+from .timefrequency import TimeFrequency, cwt, max_component, spwvd, stransform
 
 #: q2 values of the paper's Fig. 4 (m).
-FIG4_Q2 = (0.02e-3, 0.4e-3, 0.8e-3, 1.2e-3, 1.6e-3)
+FIG4_Q2 = studies.FIG4_Q2
+#: Stage-2 depth of the crack in the detection figures (m).
+DETECTION_Q2 = 0.8e-3
+#: Friction coefficient of the paper's friction runs (Figs. 7-8).
+FRICTION = 0.06
 
 
-def reproduce(out: Path, *, quick: bool = False, log: Any = print) -> dict[str, Any]:
-    """Write the figures and ``summary.json`` to ``out``; return the summary.
+@dataclass
+class Claim:
+    """One statement of the paper, checked.
+
+    Attributes
+    ----------
+    id : str
+    figures : list of str
+        Image files (in the output directory) that show it.
+    paper : str
+        What the paper says.
+    measured : dict
+        The numbers measured here (SI units; names say which).
+    reproduced : bool
+        Whether the measurement supports the statement.
+    note : str
+        How it was measured, and why gearsim differs where it does.
+    """
+
+    id: str
+    figures: list[str]
+    paper: str
+    measured: dict[str, Any]
+    reproduced: bool
+    note: str = ""
+
+
+@dataclass
+class _Run:
+    out: Path
+    quick: bool
+    log: Callable[[str], None]
+    claims: list[Claim] = field(default_factory=list)
+    step: int = 0
+
+    def stage(self, text: str) -> None:
+        self.step += 1
+        self.log(f"[{self.step}/10] {text}")
+
+    def save(self, fig: Any, name: str) -> str:
+        import matplotlib.pyplot as plt
+
+        fig.savefig(self.out / name, dpi=110)
+        plt.close(fig)
+        return name
+
+
+def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = print) -> dict[str, Any]:
+    """Write Figs. 3-18, ``summary.json`` and ``report.html`` to ``out``; return the summary.
 
     Parameters
     ----------
     out : Path
         Output directory (created if missing).
     quick : bool
-        Coarser grids, for a fast check.
+        Shorter records and coarser grids (under a minute on 2 cores); the same claims.
     log : callable
         Progress messages.
+
+    Returns
+    -------
+    dict
+        The content of ``summary.json``: settings, key numbers and the list of claims.
     """
     try:
         import matplotlib
     except ImportError:
         raise ImportError("gearsim paper draws figures with matplotlib: pip install 'gearsim[plot]'") from None
-
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from . import paper_figures as figs
 
-    from .plot import plot_crack_family, plot_mesh_stiffness, plot_response, plot_spectrum
-
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    pair = GearPair.paper()
-    n = 200 if quick else 1000
+    run = _Run(out=out, quick=quick, log=log)
     t0 = time.perf_counter()
-
-    log("Fig. 3: healthy mesh stiffness over one mesh period")
-    healthy = mesh_stiffness(pair, points_per_mesh=n)
-    ax = plot_mesh_stiffness(healthy, x="mesh_periods")
-    ax.set_title("Fig. 3: healthy TVMS, one mesh period (paper gear pair)")
-    ax.figure.savefig(out / "fig03_tvms_healthy.png", dpi=130)
-    plt.close(ax.figure)
-
-    log("Fig. 4: mesh stiffness over one pinion revolution as q2 grows")
-    family = [mesh_stiffness(pair, crack=Crack.stage2(q2), points_per_mesh=n // 2) for q2 in FIG4_Q2]
-    ax = plot_crack_family(family, [f"q2 = {q2 * 1e3:g} mm" for q2 in FIG4_Q2], x="mesh_periods")
-    ax.set_title("Fig. 4: TVMS with a cracked pinion tooth (45 deg), q2 from 0.02 to 1.6 mm")
-    ax.figure.savefig(out / "fig04_tvms_cracked.png", dpi=130)
-    plt.close(ax.figure)
-
-    log("Figs. 5-6: pinion y response and its spectrum (healthy, 2400 rpm, 20 N m)")
+    pair = GearPair.paper()
     system = System.paper()
-    # one hunting period (0.15 s) after 0.1 s of transient: every kinematic line on a bin
-    response = simulate(system, duration=0.15, transient=0.1)
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 7.5), layout="constrained")
-    plot_response(response, "y_p", ax=axes[0])
-    plot_response(response, "y_p_vel", ax=axes[1])
-    for ax in axes[:2]:
-        ax.set_xlim(response.t[0], response.t[0] + 0.01)
-    plot_spectrum(response.y_p_acc, response.fs, ax=axes[2], mesh_frequency=system.mesh_frequency, unit="m/s$^2$")
-    fig.suptitle("Figs. 5-6: pinion y displacement, velocity and acceleration spectrum")
-    fig.savefig(out / "fig05_06_pinion_y.png", dpi=130)
-    plt.close(fig)
-    spectrum = np.abs(np.fft.rfft(response.y_p_acc)) * 2 / len(response.t)
-    freqs = np.fft.rfftfreq(len(response.t), 1 / response.fs)
-    band = (freqs > 100) & (freqs < 1900)
+    duration = 0.15 if quick else 0.3
+    common = {"system": system, "duration": duration, "transient": 0.1, "output": "measured",
+              "progress": lambda m: log(f"      {m}")}
 
-    iso = iso6336_stiffness(pair)
-    summary: dict[str, Any] = {
+    run.stage("Figs. 3-4: mesh stiffness, healthy and with a growing crack")
+    n = 200 if quick else 1000
+    healthy = mesh_stiffness(pair, points_per_mesh=n)
+    family = [mesh_stiffness(pair, crack=Crack.stage2(q2), points_per_mesh=n // 2) for q2 in FIG4_Q2]
+    figs.stiffness(run, pair, healthy, family, iso6336_stiffness(pair))
+
+    run.stage("Figs. 5-6: healthy pinion response in y")
+    growth = studies.crack_growth(None, signal="y_p_acc", keep_responses=True, **common)
+    healthy_run = growth.responses[0]
+    figs.healthy_response(run, healthy_run, system)
+
+    run.stage("Figs. 7-9: friction (x response, spectrum against mu)")
+    mu_values = (0.0, 0.02, 0.04, 0.06, 0.08, 0.1)
+    fric = studies.friction(mu_values, signal="x_p_acc", keep_responses=True, **common)
+    figs.friction(run, fric, system)
+
+    run.stage("Fig. 10: spectrum against backlash (healthy)")
+    back = studies.backlash(studies.BACKLASH_VALUES, signal="y_p_acc", **common)
+    figs.backlash_healthy(run, back)
+
+    run.stage("Fig. 11: cracked pinion response and its sidebands")
+    detect = 1 + FIG4_Q2.index(DETECTION_Q2)
+    cracked = growth.responses[detect]
+    figs.cracked_response(run, cracked, healthy_run, growth, detect, system)
+
+    run.stage("Fig. 12: residual signal")
+    decomposition = residual(cracked.y_p_acc, cracked.fs, system.mesh_frequency, 40.0)
+    figs.residual_signal(run, decomposition)
+
+    run.stage("Figs. 13-14: backlash with the crack")
+    crack = Crack.stage2(DETECTION_Q2)
+    back_cracked = studies.backlash(studies.BACKLASH_VALUES, signal="y_p_acc", crack=crack, **common)
+    figs.backlash_cracked(run, back_cracked)
+
+    run.stage("Figs. 15-18: CWT, SPWVD, S-transform and their maximum components")
+    res = decomposition.residual
+    fs = cracked.fs
+    hop = 5 if quick else 2
+    tfrs = [
+        cwt(res, fs, np.linspace(250.0, 9000.0, 90 if quick else 176), hop=hop),
+        spwvd(res, fs, n_freqs=256, time_window=41, freq_window=127, hop=hop),
+        stransform(res, fs, fmin=250.0, fmax=9000.0, hop=hop),
+    ]
+    figs.time_frequency(run, tfrs, stransform(cracked.y_p_acc, fs, fmin=250.0, fmax=9000.0, hop=hop))
+
+    run.stage("Beyond the paper: indicators as the crack grows")
+    figs.crack_growth(run, growth)
+
+    run.stage("report")
+    summary = {
+        "paper": "Er-raoudi, Diany, Aissaoui & Mabrouki, Nonlinear dynamic analysis and defect detection of gears, JVE 2022",
+        "settings": {"quick": quick, "pinion_rpm": system.pinion_rpm, "motor_torque_N_m": system.motor_torque,
+                     "fs_hz": fs, "record_s": duration, "transient_s": 0.1, "output": "measured",
+                     "detection_crack_q2_m": DETECTION_Q2, "friction_runs_mu": FRICTION},
         "contact_ratio": pair.contact_ratio,
-        "mesh_frequency_hz": pair.mesh_frequency(2400.0),
-        "tvms_healthy": {"min": healthy.min, "max": healthy.max, "mean": healthy.mean},
-        "double_contact_share": float(healthy.in_contact[1].mean()),
-        "iso6336": {
-            "single_pair_c_prime_b": iso.single_pair,
-            "mesh_c_gamma_alpha_b": iso.mesh,
-            "mean_over_iso": healthy.mean / iso.mesh,
-            "max_single_pair_over_iso": float(healthy.per_pair.max()) / iso.single_pair,
-        },
-        "tvms_cracked_q2": [
-            {"q2_m": q2, "min": k.min, "mean": k.mean} for q2, k in zip(FIG4_Q2, family)
-        ],
-        "cracked_min_decreases_with_q2": all(a.min > b.min for a, b in zip(family, family[1:])),
-        "healthy_response": {
-            "mesh_line_hz": float(freqs[band][np.argmax(spectrum[band])]),
-            "y_p_acc_rms": float(np.sqrt(np.mean(response.y_p_acc**2))),
-            "mean_dte_m": float(response.dte.mean()),
-            "mesh_harmonics_m_s2": [float(spectrum[np.argmin(np.abs(freqs - k * 1000.0))]) for k in (1, 2, 3)],
-        },
+        "mesh_frequency_hz": system.mesh_frequency,
+        "claims": [asdict(c) for c in run.claims],
+        "reproduced": sum(c.reproduced for c in run.claims),
+        "differs": [c.id for c in run.claims if not c.reproduced],
         "seconds": time.perf_counter() - t0,
     }
+    summary = _jsonable(summary)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False))
-    log(f"wrote {out}/fig03_tvms_healthy.png, fig04_tvms_cracked.png, fig05_06_pinion_y.png, summary.json")
-    log(
-        f"contact ratio {pair.contact_ratio:.4f}; healthy TVMS mean {healthy.mean:.4e} N/m "
-        f"({100 * (healthy.mean / iso.mesh - 1):+.1f} % vs ISO 6336 c_gamma_alpha b); "
-        f"min at q2 = 1.6 mm {family[-1].min:.3e} N/m"
-    )
+    from .report import write_report
+
+    write_report(out / "report.html", summary)
+    log(f"wrote {len(run.claims)} claims ({summary['reproduced']} reproduced) with their figures, summary.json "
+        f"and report.html to {out} in {summary['seconds']:.1f} s")
     return summary
+
+
+def _jsonable(x: Any) -> Any:
+    """Plain JSON types; NaN and inf (undefined indicators of an all-zero signal) become None."""
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    return x
+
+
+def shock_times(x: np.ndarray, fs: float, *, min_separation: float = 0.01) -> np.ndarray:
+    """Times (s) of the shocks of a residual signal: peaks of |x| picked like
+    :func:`gearsim.max_component` (above half-way between median and maximum,
+    ``min_separation`` apart)."""
+    t = np.arange(x.size) / fs
+    tfr = TimeFrequency(t=t, f=np.zeros(1), values=np.abs(np.asarray(x, dtype=float))[None, :], kind="residual",
+                        fs=fs)
+    return max_component(tfr, min_separation=min_separation).peaks
+
+
+__all__ = ["Claim", "reproduce", "shock_times", "FIG4_Q2", "DETECTION_Q2", "FRICTION"]

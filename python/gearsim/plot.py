@@ -244,6 +244,7 @@ def plot_waterfall(
         if k * study.mesh_frequency >= fmin:
             ax.axvline(k * study.mesh_frequency, color="0.6", lw=0.5, ls=":")
     ax.set_xlim(fmin, top)
+    ax.set_ylim(-0.05 * step, (len(study.values) - 1) * step + max(peak, step) * 1.05)
     ax.set_xlabel("frequency (Hz)")
     ax.set_title(f"{study.signal} spectrum against {study.parameter.replace('_', ' ')}")
     ax.grid(alpha=0.3, axis="x")

@@ -1,0 +1,329 @@
+"""The figures of :mod:`gearsim.paper` and the claim each one checks.
+
+Every function draws one or more of the paper's figures into the run's output directory and
+appends the :class:`~gearsim.paper.Claim` it tests, with the numbers measured on the data it
+drew. A claim's ``reproduced`` flag is computed from those numbers, never set by hand.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .paper import DETECTION_Q2, FIG4_Q2, FRICTION, Claim, shock_times
+from .plot import (
+    plot_crack_family,
+    plot_max_components,
+    plot_mesh_stiffness,
+    plot_residual,
+    plot_response,
+    plot_spectrum,
+    plot_time_frequency,
+    plot_waterfall,
+)
+from .signal import Spectrum, spectrum
+from .timefrequency import max_component
+
+if TYPE_CHECKING:
+    from .dynamics import Response
+    from .paper import _Run
+    from .signal import Decomposition
+    from .stiffness import Iso6336Stiffness, MeshStiffness
+    from .studies import Study
+    from .system import GearPair, System
+    from .timefrequency import TimeFrequency
+
+#: A mesh-harmonic line counts as present when it stands this far above the spectral floor.
+LINE_OVER_FLOOR = 100.0
+#: Tolerance on a measured shock period against one pinion revolution (s): two samples at
+#: the transforms' coarsest hop (5 samples of 50 us).
+PERIOD_TOLERANCE = 0.0005
+
+
+def _fig(rows: int = 1, height: float = 3.2) -> tuple[Any, Any]:
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(rows, 1, figsize=(7.0, height * rows), layout="constrained", squeeze=False)
+    return fig, axes[:, 0]
+
+
+def _on_lines(s: Spectrum, spacing: float) -> np.ndarray:
+    """Bins at whole multiples of ``spacing`` (Hz)."""
+    return np.isclose(np.mod(s.frequency + spacing / 2, spacing) - spacing / 2, 0.0, atol=1e-6)
+
+
+def harmonic_share(s: Spectrum, mesh: float) -> float:
+    """Fraction of the spectral energy (DC excluded) on the mesh-harmonic bins."""
+    power = s.amplitude**2
+    power[0] = 0.0
+    total = power.sum()
+    return float(power[_on_lines(s, mesh)].sum() / total) if total > 0 else 0.0
+
+
+def spectral_floor(s: Spectrum, rotations: tuple[float, ...]) -> float:
+    """Median amplitude of the bins off every shaft order of both gears (Hz)."""
+    off = np.ones(s.frequency.size, dtype=bool)
+    for f in rotations:
+        off &= ~_on_lines(s, f)
+    return float(np.median(s.amplitude[off]))
+
+
+def _increasing(a: np.ndarray) -> bool:
+    return bool(np.all(np.diff(a) > 0))
+
+
+def stiffness(run: _Run, pair: GearPair, healthy: MeshStiffness, family: list[MeshStiffness],
+              iso: Iso6336Stiffness) -> None:
+    ax = plot_mesh_stiffness(healthy, x="mesh_periods")
+    ax.set_title("Fig. 3: healthy TVMS over one mesh period")
+    f3 = run.save(ax.figure, "fig03_tvms_healthy.png")
+    ax = plot_crack_family(family, [f"q2 = {q2 * 1e3:g} mm" for q2 in FIG4_Q2], x="mesh_periods")
+    ax.set_title("Fig. 4: TVMS of one pinion revolution, cracked tooth (45 deg), q2 from 0.02 to 1.6 mm")
+    f4 = run.save(ax.figure, "fig04_tvms_cracked.png")
+    double = float(healthy.in_contact[1].mean()) if healthy.in_contact.shape[0] > 1 else 0.0
+    run.claims.append(Claim(
+        "tvms_healthy", [f3], "The TVMS of a healthy gear is a periodic function (Fig. 3).",
+        {"contact_ratio": pair.contact_ratio, "min_N_per_m": healthy.min, "max_N_per_m": healthy.max,
+         "mean_N_per_m": healthy.mean, "double_contact_share": double,
+         "iso6336_c_gamma_alpha_b_N_per_m": iso.mesh, "mean_over_iso6336": healthy.mean / iso.mesh},
+        reproduced=bool(abs(healthy.mean / iso.mesh - 1) < 0.15 and abs(double - (pair.contact_ratio - 1)) < 0.01),
+        note="Periodic with the mesh period by construction; checked against ISO 6336-1 method B (mean within "
+             "15 %) and the double-contact share against contact ratio - 1."))
+    mins = np.array([k.min for k in family])
+    means = np.array([k.mean for k in family])
+    run.claims.append(Claim(
+        "tvms_cracked_decreases", [f4], "As the crack grows (q2 from 0.02 to 1.6 mm) the TVMS decreases (Fig. 4).",
+        {"q2_m": list(FIG4_Q2), "min_N_per_m": mins, "mean_N_per_m": means,
+         "min_drop_vs_healthy": 1 - mins / healthy.min},
+        reproduced=bool(_increasing(-mins) and _increasing(-means)),
+        note="Stage-2 crack on pinion tooth 0 at 45 deg; the limit line pivots at the tip (gearsim.Crack)."))
+
+
+def _time_panels(run: _Run, r: Response, coordinate: str, title: str, name: str) -> str:
+    fig, axes = _fig(2, 2.6)
+    plot_response(r, coordinate, ax=axes[0])
+    plot_response(r, f"{coordinate}_vel", ax=axes[1])
+    for ax in axes:
+        ax.set_xlim(r.t[0], r.t[0] + 0.01)
+    fig.suptitle(title)
+    return run.save(fig, name)
+
+
+def _spectrum_figure(run: _Run, x: np.ndarray, fs: float, mesh: float, title: str, name: str,
+                     sidebands: float | None = None, fmax: float | None = None) -> str:
+    fig, axes = _fig(1)
+    plot_spectrum(x, fs, ax=axes[0], mesh_frequency=mesh, sideband_spacing=sidebands, fmax=fmax, unit="m/s$^2$")
+    axes[0].set_title(title)
+    return run.save(fig, name)
+
+
+def healthy_response(run: _Run, r: Response, system: System) -> None:
+    mesh = system.mesh_frequency
+    f5 = _time_panels(run, r, "y_p", "Fig. 5: pinion y displacement and velocity (healthy)", "fig05_pinion_y.png")
+    f6 = _spectrum_figure(run, r.y_p_acc, r.fs, mesh, "Fig. 6: pinion y acceleration spectrum (healthy)",
+                          "fig06_pinion_y_spectrum.png")
+    s = spectrum(r.y_p_acc, r.fs, window="rectangular")
+    band = (s.frequency > 100) & (s.frequency < 1.9 * mesh)
+    harmonics = [s.at(k * mesh) for k in range(1, 6)]
+    fp = system.pinion_speed / (2 * np.pi)
+    floor = spectral_floor(s, (fp, fp * system.pair.pinion.teeth / system.pair.wheel.teeth))
+    share = harmonic_share(s, mesh)
+    run.claims.append(Claim(
+        "healthy_mesh_harmonics", [f5, f6],
+        "The healthy pinion response is composed of the meshing frequency (1000 Hz) and its harmonics (Figs. 5-6).",
+        {"strongest_line_below_1900_hz": float(s.frequency[band][np.argmax(s.amplitude[band])]),
+         "harmonic_amplitudes_m_s2": harmonics, "spectral_floor_m_s2": floor, "energy_share_on_harmonics": share,
+         "mean_mesh_deflection_m": float(r.dte.mean()), "y_p_acc_rms_m_s2": float(np.sqrt(np.mean(r.y_p_acc**2)))},
+        reproduced=bool(abs(s.frequency[band][np.argmax(s.amplitude[band])] - mesh) < 1e-6 and share > 0.99
+                        and min(harmonics) > LINE_OVER_FLOOR * floor),
+        note="Energy share on the k x 1000 Hz bins of a whole-hunting-period record; floor = median of the bins "
+             "off the 40 Hz and 33.3 Hz shaft orders."))
+
+
+def friction(run: _Run, study: Study, system: System) -> None:
+    mesh = system.mesh_frequency
+    i = int(np.argmin(np.abs(study.values - FRICTION)))
+    r = study.responses[i]
+    f7 = _time_panels(run, r, "x_p", f"Fig. 7: pinion x displacement and velocity (mu = {FRICTION})",
+                      "fig07_pinion_x.png")
+    f8 = _spectrum_figure(run, r.x_p_acc, r.fs, mesh, f"Fig. 8: pinion x acceleration spectrum (mu = {FRICTION})",
+                          "fig08_pinion_x_spectrum.png")
+    ax = plot_waterfall(study, fmax=6000.0)
+    ax.set_title("Fig. 9: pinion x acceleration spectrum against the friction coefficient")
+    f9 = run.save(ax.figure, "fig09_spectrum_vs_friction.png")
+    x0 = float(np.max(np.abs(study.responses[0].x_p))) if study.values[0] == 0 else float("nan")
+    s = spectrum(r.x_p_acc, r.fs, window="rectangular")
+    run.claims.append(Claim(
+        "friction_x_response", [f7, f8],
+        "With mu = 0 there is no x vibration; with friction the x response is composed of the meshing frequency "
+        "and its harmonics (Figs. 7-8).",
+        {"max_abs_x_p_at_mu0_m": x0, "mu": float(study.values[i]), "x_p_rms_m": float(np.sqrt(np.mean(r.x_p**2))),
+         "energy_share_on_harmonics": harmonic_share(s, mesh)},
+        reproduced=bool(x0 == 0.0 and harmonic_share(s, mesh) > 0.9),
+        note="x is driven only by friction, so it is exactly zero at mu = 0 (no tolerance)."))
+    h1 = study.line(mesh)
+    total = study.mesh_harmonics(5).sum(axis=1)
+    nz = study.values > 0
+    run.claims.append(Claim(
+        "friction_grows_with_mu", [f9],
+        "As the friction coefficient increases, the meshing-frequency amplitudes of x increase (Fig. 9).",
+        {"mu": study.values, "x_acc_at_1000_hz_m_s2": h1, "x_acc_sum_5_harmonics_m_s2": total,
+         "per_unit_mu_at_1000_hz": h1[nz] / study.values[nz]},
+        reproduced=bool(_increasing(h1) and _increasing(total)),
+        note="per_unit_mu shows how close to linear in mu the growth is (dynamics spec 10.6)."))
+
+
+def backlash_healthy(run: _Run, study: Study) -> None:
+    ax = plot_waterfall(study, fmax=6000.0)
+    ax.set_title("Fig. 10: pinion y acceleration spectrum against the backlash half gap b (healthy)")
+    f10 = run.save(ax.figure, "fig10_spectrum_vs_backlash.png")
+    h = study.mesh_harmonics(3)
+    change = float(np.max(np.abs(h - h[0]) / h[0]))
+    run.claims.append(Claim(
+        "backlash_changes_spectrum", [f10],
+        "The meshing-frequency amplitudes vary with the backlash b, because the teeth pass through the dead zone "
+        "and impact (Fig. 10).",
+        {"b_m": study.values, "y_acc_harmonics_1_3_m_s2": h, "max_relative_change": change,
+         "contact_lost": study.contact_lost},
+        reproduced=bool(change > 0.01),
+        note="Not reproduced by gearsim's corrected model: with the dead zone on the full mesh deflection "
+             "(dynamics spec 3) the teeth never separate at 20 N m and 2400 rpm (the dynamic deflection stays "
+             "above 1.4 um of 2.4 um mean, also at speeds up to 15000 rpm), so b only shifts the mean "
+             "deflection and the spectrum is unchanged. The paper's impacts need a separation the corrected "
+             "equations do not produce here."))
+
+
+def cracked_response(run: _Run, r: Response, healthy: Response, growth: Study, index: int, system: System) -> None:
+    mesh = system.mesh_frequency
+    fig, axes = _fig(2, 3.0)
+    plot_response(r, "y_p_acc", ax=axes[0])
+    axes[0].set_xlim(r.t[0], r.t[0] + 0.1)
+    plot_spectrum(r.y_p_acc, r.fs, ax=axes[1], mesh_frequency=mesh, sideband_spacing=40.0, fmax=3500.0,
+                  unit="m/s$^2$")
+    fig.suptitle(f"Fig. 11: cracked pinion (q2 = {DETECTION_Q2 * 1e3:g} mm): y acceleration and spectrum")
+    f11 = run.save(fig, "fig11_cracked_response.png")
+    sb = growth.sidebands(3)
+    s = spectrum(r.y_p_acc, r.fs, window="rectangular")
+    near = (np.abs(s.frequency - mesh) <= 200.0) & (np.abs(s.frequency - mesh) > 1.0)
+    power = s.amplitude[near] ** 2
+    share_40 = float(power[_on_lines(s, 40.0)[near]].sum() / power.sum())
+    strongest = np.sort(s.frequency[near][np.argsort(s.amplitude[near])[-4:]])
+    run.claims.append(Claim(
+        "crack_sidebands", [f11],
+        "A cracked pinion tooth makes sidebands appear around the meshing frequency and its harmonics (Fig. 11).",
+        {"sidebands_healthy_m_s2": float(sb[0]), "sidebands_cracked_m_s2": float(sb[index]),
+         "sideband_ratio_cracked_over_healthy": float(sb[index] / sb[0]) if sb[0] > 0 else None,
+         "share_of_800_1200_hz_energy_on_40_hz_lines": share_40,
+         "four_strongest_lines_800_1200_hz": strongest},
+        reproduced=bool(sb[index] > LINE_OVER_FLOOR * sb[0] and share_40 > 0.99),
+        note="Sidebands = sum of the +-40 Hz lines of the first three mesh harmonics. In the healthy run both gears "
+             "are uniform, so the response repeats every mesh period and these bins hold only the decaying "
+             "transient. The once-per-revolution shock spreads over many sideband orders (the strongest are not "
+             "the first), all on the 40 Hz grid."))
+
+
+def residual_signal(run: _Run, d: Decomposition) -> None:
+    fig = plot_residual(d, rotation_frequency=40.0, fmax=10000.0, unit="m/s$^2$")
+    fig.suptitle("Fig. 12: residual of the cracked pinion's y acceleration")
+    f12 = run.save(fig, "fig12_residual.png")
+    peaks = shock_times(d.residual, d.fs)
+    periods = np.diff(peaks)
+    run.claims.append(Claim(
+        "residual_shocks", [f12],
+        "The residual signal shows a periodic shock with the pinion's rotation period, 0.025 s (Fig. 12).",
+        {"shock_times_s": peaks, "periods_s": periods,
+         "median_period_s": float(np.median(periods)) if periods.size else None},
+        reproduced=bool(periods.size >= 2 and np.all(np.abs(periods - 0.025) < PERIOD_TOLERANCE)),
+        note="Peaks of |residual| above half-way between its median and maximum, at least 10 ms apart."))
+
+
+def backlash_cracked(run: _Run, study: Study) -> None:
+    ax = plot_waterfall(study, fmax=4000.0)
+    ax.set_title("Fig. 13: cracked pinion, y acceleration spectrum against b")
+    f13 = run.save(ax.figure, "fig13_backlash_cracked.png")
+    ax = plot_waterfall(study, fmin=800.0, fmax=1200.0)
+    ax.set_title("Fig. 14: zoom of Fig. 13 around the mesh frequency")
+    f14 = run.save(ax.figure, "fig14_backlash_zoom.png")
+    sb = study.sidebands(3)
+    run.claims.append(Claim(
+        "backlash_grows_sidebands", [f13, f14],
+        "The sideband magnitude increases with backlash (Figs. 13-14).",
+        {"b_m": study.values, "sidebands_m_s2": sb, "max_relative_change": float(np.max(np.abs(sb - sb[0]) / sb[0])),
+         "contact_lost": study.contact_lost},
+        reproduced=bool(_increasing(sb)),
+        note="Not reproduced, for the reason of Fig. 10: without tooth separation b does not enter the dynamics, "
+             "and the sidebands are equal for every b (to the integration tolerance)."))
+
+
+def time_frequency(run: _Run, tfrs: list[TimeFrequency], raw: TimeFrequency) -> None:
+    names = {"cwt": ("fig15_cwt.png", "Fig. 15: CWT (analytic Morlet)"),
+             "spwvd": ("fig16_spwvd.png", "Fig. 16: SPWVD"),
+             "stransform": ("fig17_stransform.png", "Fig. 17: S-transform")}
+    files = []
+    for tfr in tfrs:
+        fig = plot_time_frequency([tfr], fmax=9000.0)
+        name, title = names[tfr.kind]
+        fig.axes[0].set_title(f"{title} of the cracked pinion's residual")
+        files.append(run.save(fig, name))
+    comps = [max_component(t) for t in tfrs]
+    fig = plot_max_components(comps, expected_period=0.025)
+    fig.suptitle("Fig. 18: maximum of the extracted components")
+    f18 = run.save(fig, "fig18_max_components.png")
+    periods = {m.kind: m.periods() for m in comps}
+    contrast = {m.kind: float(np.mean(np.interp(m.peaks, m.t, m.values)) / np.median(m.values)) for m in comps}
+    ok = all(p.size >= 2 and np.all(np.abs(p - 0.025) < PERIOD_TOLERANCE) for p in periods.values())
+    run.claims.append(Claim(
+        "tfr_detect_shocks", files,
+        "CWT, SPWVD and the S-transform show the shocks of the cracked tooth in the time-frequency plane (Figs. 15-17).",
+        {"periods_s": periods, "median_period_s": {k: float(np.median(p)) if p.size else None
+                                                   for k, p in periods.items()}},
+        reproduced=bool(ok),
+        note="Each transform of the residual; peaks of the maximum over frequency every 25 ms +- 0.5 ms."))
+    mean_raw = raw.magnitude.mean(axis=1)
+    peak_f = float(raw.f[int(np.argmax(mean_raw))])
+    harmonics = {f"{k}000_hz": float(np.interp(k * 1000.0, raw.f, mean_raw)) for k in range(1, 9)}
+    run.claims.append(Claim(
+        "tfr_peak_2000_hz", [files[2]],
+        "The time-frequency maps show the spectrum's maximum peak at 2000 Hz and the resonance around it.",
+        {"strongest_frequency_hz": peak_f, "time_mean_abs_st_at_harmonics_m_s2": harmonics},
+        reproduced=bool(abs(peak_f - 2000.0) <= 50.0),
+        note="Time average of |S-transform| of the raw cracked signal (not the residual), 250-9000 Hz. Which "
+             "mesh harmonic is strongest depends on where the model's modes sit (dynamics spec 10.2: 5.4, 6.1-7.3 "
+             "kHz); with the paper's parameters as corrected, the harmonics near those modes dominate, not 2000 Hz."))
+    run.claims.append(Claim(
+        "spwvd_st_extract_more", [f18],
+        "SPWVD and ST extract the shocks more sharply than the CWT (Fig. 18).",
+        {"peak_over_median": contrast},
+        reproduced=bool(contrast["spwvd"] > contrast["cwt"] and contrast["stransform"] > contrast["cwt"]),
+        note="Contrast = mean height of the detected peaks over the median of the maximum-component curve."))
+
+
+def crack_growth(run: _Run, study: Study) -> None:
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.6), layout="constrained")
+    lengths = study.values * 1e3
+    rec = study.records()
+    for key, label in (("fm4", "FM4"), ("na4", "NA4"), ("kurtosis", "kurtosis")):
+        axes[0].plot(lengths, [row[key] for row in rec], "o-", label=label)
+    axes[0].set_xlabel("crack length from the root (mm)")
+    axes[0].set_ylabel("indicator (-)")
+    axes[0].legend()
+    axes[0].grid(alpha=0.3)
+    axes[1].semilogy(lengths, [row["sideband_energy_ratio"] for row in rec], "o-", label="SER")
+    axes[1].semilogy(lengths, study.sidebands(3), "s--", label="sidebands (m/s$^2$)")
+    axes[1].set_xlabel("crack length from the root (mm)")
+    axes[1].legend()
+    axes[1].grid(alpha=0.3)
+    fig.suptitle("Beyond the paper: condition indicators as the crack grows (healthy, then Fig. 4's family)")
+    name = run.save(fig, "fig19_indicators_vs_crack.png")
+    fm4 = np.array([row["fm4"] for row in rec])
+    ser = np.array([row["sideband_energy_ratio"] for row in rec])
+    run.claims.append(Claim(
+        "indicators_track_crack", [name],
+        "(Beyond the paper) Condition indicators grow with the crack (Mohammed et al. 2015; dynamics spec 10.5).",
+        {"crack_length_m": study.values, "fm4": fm4, "sideband_energy_ratio": ser,
+         "sidebands_m_s2": study.sidebands(3)},
+        reproduced=bool(_increasing(study.sidebands(3)) and _increasing(ser)),
+        note="Records of the y acceleration; FM4 on the difference signal, SER on the TSA."))
