@@ -2,9 +2,18 @@
 
 Examples
 --------
-Regenerate the paper's figures that are implemented so far::
+Reproduce the paper (Figs. 3-18, ``summary.json``, ``report.html``)::
 
-    gearsim paper --out results
+    gearsim paper --out results          # add --quick for the fast check
+
+Simulate or compute the mesh stiffness of your own gears from a TOML file (format:
+:mod:`gearsim.config`; examples in ``examples/``)::
+
+    gearsim simulate examples/cracked_pinion.toml --out run.npz
+    gearsim stiffness examples/paper_pair.toml --out k.npz
+
+Exit status: 0 on success, 2 on a bad command line or configuration (one-line message on
+stderr naming the key), 1 when a run fails.
 """
 
 from __future__ import annotations
@@ -14,21 +23,78 @@ import sys
 from pathlib import Path
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="gearsim", description=__doc__.splitlines()[0])
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="gearsim", description="Spur gear vibration and crack detection.")
     sub = parser.add_subparsers(dest="command", required=True)
-    paper = sub.add_parser("paper", help="reproduce the paper's figures and write summary.json")
+    paper = sub.add_parser("paper", help="reproduce the paper: Figs. 3-18, summary.json and report.html")
     paper.add_argument("--out", type=Path, default=Path("results"), help="output directory (default: results)")
-    paper.add_argument("--quick", action="store_true", help="coarser grids, finishes in seconds")
-    args = parser.parse_args(argv)
-    if args.command == "paper":
-        from .paper import reproduce
+    paper.add_argument("--quick", action="store_true", help="shorter records, coarser grids (under a minute)")
+    simulate = sub.add_parser("simulate", help="simulate the gear pair of a TOML config, write an .npz")
+    simulate.add_argument("config", type=Path, help="TOML file (see gearsim.config)")
+    simulate.add_argument("--out", type=Path, required=True, help="output .npz (read back with gearsim.load)")
+    stiffness = sub.add_parser("stiffness", help="mesh stiffness of the gear pair of a TOML config, write an .npz")
+    stiffness.add_argument("config", type=Path, help="TOML file (see gearsim.config)")
+    stiffness.add_argument("--out", type=Path, required=True, help="output .npz (numpy.load)")
+    return parser
 
-        try:
+
+def _simulate(args: argparse.Namespace) -> None:
+    from .config import load_config
+    from .dynamics import simulate
+    from .errors import ConfigError, ParameterError, ParameterTypeError
+
+    cfg = load_config(args.config)
+    if "duration" not in cfg.simulate:
+        raise ConfigError(f"{cfg.source}: missing key [simulate] duration (s)")
+    try:
+        r = simulate(cfg.system, crack=cfg.crack, **cfg.simulate)
+    except (ParameterError, ParameterTypeError) as e:
+        raise ConfigError(f"{cfg.source}: [simulate] {e}") from None
+    path = r.save(args.out)
+    print(f"{path}: {len(r.t)} samples at {r.fs:g} Hz from t = {r.t[0]:g} s, method {r.method}, "
+          f"contact lost: {r.contact_lost}")
+
+
+def _stiffness(args: argparse.Namespace) -> None:
+    import json
+
+    import numpy as np
+
+    from .config import load_config
+    from .stiffness import mesh_stiffness
+
+    cfg = load_config(args.config)
+    k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
+    d = k.to_dict()
+    arrays = {key: val for key, val in d.items() if isinstance(val, np.ndarray)}
+    meta = {key: val for key, val in d.items() if not isinstance(val, np.ndarray)}
+    out = args.out if args.out.suffix == ".npz" else args.out.with_suffix(args.out.suffix + ".npz")
+    np.savez_compressed(out, meta=np.array(json.dumps(meta)), **arrays)
+    print(f"{out}: {k.total.size} points, min/mean/max {k.min:.4e}/{k.mean:.4e}/{k.max:.4e} N/m")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    from .errors import ConfigError, GearsimError
+
+    try:
+        if args.command == "paper":
+            from .paper import reproduce
+
             reproduce(args.out, quick=args.quick)
-        except ImportError as e:
-            print(f"gearsim: {e}", file=sys.stderr)
-            return 2
+        elif args.command == "simulate":
+            _simulate(args)
+        elif args.command == "stiffness":
+            _stiffness(args)
+    except ConfigError as e:
+        print(f"gearsim: error: {e}", file=sys.stderr)
+        return 2
+    except ImportError as e:
+        print(f"gearsim: {e}", file=sys.stderr)
+        return 2
+    except GearsimError as e:
+        print(f"gearsim: {type(e).__name__}: {e}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -16,7 +16,8 @@ module = -0.002 is out of range: a finite number > 0 (m)
 
 from __future__ import annotations
 
-__all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "ValidityWarning"]
+__all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "ConfigError",
+           "ValidityWarning"]
 
 
 class GearsimError(Exception):
@@ -48,6 +49,12 @@ class SolverError(GearsimError, RuntimeError):
 class MemoryLimitError(GearsimError, ValueError):
     """A transform's output would exceed the memory limit; the message gives the size and how
     to reduce it (a narrower band, a larger hop, fewer frequency bins)."""
+
+
+class ConfigError(ParameterError):
+    """A run configuration file (``gearsim simulate CONFIG.toml``) is missing, is not valid
+    TOML, or has an unknown key, a value of the wrong type or out of range; the message is one
+    line naming the file and the key."""
 
 
 class ValidityWarning(UserWarning):

@@ -1,0 +1,231 @@
+"""TOML run configurations for ``gearsim simulate`` and ``gearsim stiffness``.
+
+The format (SI units; every section and key optional; a missing gear is the paper's)::
+
+    [pinion]            # gearsim.Gear fields
+    teeth = 25
+    module = 2e-3           # m
+    face_width = 0.02       # m
+    bore_radius = 0.01      # m
+    pressure_angle_deg = 20 # or pressure_angle in rad
+    youngs_modulus = 2.0e11 # Pa
+    poisson_ratio = 0.3
+    # addendum_coefficient, dedendum_coefficient, tip_radius_coefficient
+
+    [wheel]             # as [pinion]; teeth = 30 for the paper's wheel
+
+    [system]            # gearsim.System fields (the pair comes from [pinion] and [wheel])
+    pinion_rpm = 2400       # or pinion_speed in rad/s
+    motor_torque = 20.0     # N m
+    friction_coefficient = 0.06
+    backlash = 0.0          # half gap, m
+    # mesh_damping = "proportional", mesh_damping_ratio = 0.07, ... (see gearsim.System)
+
+    [crack]             # a root crack (omit the section for a healthy pair)
+    depth = 2e-3            # m from the root (q1 + q2), or q2 = 0.8e-3 for a stage-2 depth
+    angle_deg = 45          # or angle in rad
+    tooth = 0
+    gear = "pinion"
+
+    [simulate]          # gearsim.simulate keywords
+    duration = 0.15         # s
+    fs = 20000.0            # Hz
+    transient = 0.1         # s
+    rtol = 1e-8
+    output = "points"       # or "measured"
+    method = "auto"
+
+    [stiffness]         # gearsim.mesh_stiffness keywords
+    points_per_mesh = 500
+    root_model = "block"
+
+Every error is a :class:`gearsim.errors.ConfigError` whose message is one line naming the file
+and the key; the command line turns it into exit status 2.
+
+Examples
+--------
+>>> import pathlib, tempfile, gearsim.config as gc
+>>> p = pathlib.Path(tempfile.mkdtemp()) / "run.toml"
+>>> _ = p.write_text('[system]\\nmotor_torque = 10.0\\n[simulate]\\nduration = 0.01\\n')
+>>> cfg = gc.load_config(p)
+>>> cfg.system.motor_torque, cfg.system.pair.pinion.teeth, cfg.simulate["duration"]
+(10.0, 25, 0.01)
+>>> _ = p.write_text('[pinion]\\nteth = 25\\n')
+>>> gc.load_config(p)  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+gearsim.errors.ConfigError: ...run.toml: unknown key [pinion] teth; valid keys: teeth, module, ...
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, get_args, get_origin
+
+from .crack import Crack
+from .errors import ConfigError, GearsimError
+from .gears import Gear, GearPair
+from .system import System
+
+__all__ = ["RunConfig", "load_config"]
+
+_SIMULATE = {"duration": float, "fs": float, "transient": float, "rtol": float, "atol": float,
+             "output": ("points", "measured"), "method": ("auto", "dop853", "radau"), "max_steps": int}
+_STIFFNESS = {"points_per_mesh": int, "root_model": ("block", "tian")}
+_CRACK = {"depth": float, "q2": float, "angle": float, "angle_deg": float, "tooth": int,
+          "gear": ("pinion", "wheel")}
+
+
+def _schema(cls: type, skip: tuple[str, ...] = ()) -> dict[str, Any]:
+    hints = typing.get_type_hints(cls)
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if not f.init or f.name in skip or f.name.startswith("_"):
+            continue
+        t = hints[f.name]
+        out[f.name] = get_args(t) if get_origin(t) is Literal else t
+    return out
+
+
+_GEAR = {**_schema(Gear), "pressure_angle_deg": float}
+_SYSTEM = {**_schema(System, skip=("pair",)), "pinion_rpm": float}
+_SECTIONS = {"pinion": _GEAR, "wheel": _GEAR, "system": _SYSTEM, "crack": _CRACK, "simulate": _SIMULATE,
+             "stiffness": _STIFFNESS}
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A parsed configuration: the :class:`~gearsim.System` (its ``pair`` from [pinion] and
+    [wheel]), an optional :class:`~gearsim.Crack`, and the keyword arguments of
+    :func:`gearsim.simulate` and :func:`gearsim.mesh_stiffness`."""
+
+    system: System
+    crack: Crack | None
+    simulate: dict[str, Any] = field(default_factory=dict)
+    stiffness: dict[str, Any] = field(default_factory=dict)
+    source: str = ""
+
+
+def _check_type(where: str, key: str, value: Any, expected: Any) -> Any:
+    if isinstance(expected, tuple):
+        if not isinstance(value, str) or value not in expected:
+            raise ConfigError(f"{where} {key} = {value!r} is not one of {', '.join(map(repr, expected))}")
+        return value
+    if expected is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where} {key} must be true or false, got {value!r}")
+        return value
+    if expected is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where} {key} must be an integer, got {value!r}")
+        return value
+    if expected is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where} {key} must be a number, got {value!r}")
+        return float(value)
+    raise ConfigError(f"{where} {key}: unsupported type")  # pragma: no cover - schema is fixed
+
+
+def _section(path: str, name: str, table: Any) -> dict[str, Any]:
+    where = f"{path}: [{name}]"
+    if not isinstance(table, dict):
+        raise ConfigError(f"{path}: {name} must be a table ([{name}]), got {table!r}")
+    schema = _SECTIONS[name]
+    out = {}
+    for key, value in table.items():
+        if key not in schema:
+            raise ConfigError(f"{path}: unknown key [{name}] {key}; valid keys: {', '.join(schema)}")
+        out[key] = _check_type(where, key, value, schema[key])
+    return out
+
+
+def _build(path: str, name: str, make: Any, values: dict[str, Any]) -> Any:
+    try:
+        return make(**values)
+    except GearsimError as e:
+        raise ConfigError(f"{path}: [{name}] {e}") from None
+    except TypeError as e:  # a required key is missing
+        raise ConfigError(f"{path}: [{name}] {e}") from None
+
+
+def _gear(path: str, name: str, values: dict[str, Any], default: Gear) -> Gear:
+    if not values:
+        return default
+    if "pressure_angle_deg" in values:
+        if "pressure_angle" in values:
+            raise ConfigError(f"{path}: [{name}] give pressure_angle (rad) or pressure_angle_deg, not both")
+        values["pressure_angle"] = math.radians(values.pop("pressure_angle_deg"))
+    for key in ("teeth", "module", "face_width", "bore_radius"):
+        if key not in values:
+            raise ConfigError(f"{path}: [{name}] missing key {key} (a gear needs teeth, module, face_width and "
+                              f"bore_radius)")
+    return _build(path, name, Gear, values)
+
+
+def load_config(path: str | Path) -> RunConfig:
+    """Read and validate a TOML run configuration (format in the module docstring).
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    RunConfig
+
+    Raises
+    ------
+    gearsim.errors.ConfigError
+        Missing or unreadable file, TOML syntax error, unknown section or key, wrong type,
+        value out of range; the message is one line naming the key.
+    """
+    p = Path(path)
+    where = str(p)
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"{where}: config file not found") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{where}: cannot read the config file ({e})") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{where}: not valid TOML ({e})") from None
+    for name in data:
+        if name not in _SECTIONS:
+            raise ConfigError(f"{where}: unknown section [{name}]; valid sections: {', '.join(_SECTIONS)}")
+    sec = {name: _section(where, name, data.get(name, {})) for name in _SECTIONS}
+    paper = GearPair.paper()
+    pinion = _gear(where, "pinion", sec["pinion"], paper.pinion)
+    wheel = _gear(where, "wheel", sec["wheel"], paper.wheel)
+    pair = _build(where, "pinion/wheel", GearPair, {"pinion": pinion, "wheel": wheel})
+    sysvals = sec["system"]
+    if "pinion_rpm" in sysvals:
+        if "pinion_speed" in sysvals:
+            raise ConfigError(f"{where}: [system] give pinion_speed (rad/s) or pinion_rpm, not both")
+        rpm = sysvals.pop("pinion_rpm")
+        if not rpm > 0:
+            raise ConfigError(f"{where}: [system] pinion_rpm = {rpm} is out of range: > 0 rev/min")
+        sysvals["pinion_speed"] = rpm * 2.0 * math.pi / 60.0
+    system = _build(where, "system", System, {"pair": pair, **sysvals})
+    crack = None
+    if "crack" in data:
+        c = sec["crack"]
+        if ("depth" in c) == ("q2" in c):
+            raise ConfigError(f"{where}: [crack] give exactly one of depth (m from the root) or q2 (stage-2 depth, m)")
+        if "angle_deg" in c:
+            if "angle" in c:
+                raise ConfigError(f"{where}: [crack] give angle (rad) or angle_deg, not both")
+            c["angle"] = math.radians(c.pop("angle_deg"))
+        if "q2" in c:
+            crack = _build(where, "crack", Crack.stage2, c)
+        else:
+            crack = _build(where, "crack", Crack, c)
+        try:
+            crack.resolve(pair)
+        except GearsimError as e:
+            raise ConfigError(f"{where}: [crack] {e}") from None
+    return RunConfig(system=system, crack=crack, simulate=sec["simulate"], stiffness=sec["stiffness"], source=where)
