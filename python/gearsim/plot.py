@@ -19,6 +19,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .errors import ParameterError
+
 if TYPE_CHECKING:
     import matplotlib.axes
 
@@ -73,7 +75,7 @@ def plot_mesh_stiffness(
         xs = k.angle
         ax.set_xlabel("pinion angle (rad)")
     else:
-        raise ValueError(f"x = {x!r} is not one of 'angle', 'mesh_periods'")
+        raise ParameterError(f"x = {x!r} is not one of 'angle', 'mesh_periods'")
     if per_pair:
         for row, mask in zip(k.per_pair, k.in_contact):
             ax.plot(xs, np.where(mask, row, np.nan), lw=0.8, ls="--", color="0.55")
@@ -194,6 +196,19 @@ def plot_spectrum(
     return ax
 
 
+def _panels(axes: Sequence[matplotlib.axes.Axes] | None, n: int, height: float) -> tuple[Any, list[Any]]:
+    """The given Axes (checked for count) or a new figure with ``n`` rows."""
+    if axes is not None:
+        panels = list(axes)
+        if len(panels) != n:
+            raise ParameterError(f"axes has {len(panels)} Axes; this plot needs exactly {n}")
+        return panels[0].figure, panels
+    import matplotlib.pyplot as plt
+
+    fig, grid = plt.subplots(n, 1, figsize=(7.0, height * n), layout="constrained", squeeze=False)
+    return fig, list(grid[:, 0])
+
+
 def _study_label(study: Study, value: float) -> str:
     from .studies import _label
 
@@ -257,10 +272,21 @@ def plot_time_frequency(
     shared_scale: bool = True,
     fmax: float | None = None,
     cmap: str = "viridis",
+    axes: Sequence[matplotlib.axes.Axes] | None = None,
 ) -> Any:
     """Images of several time-frequency representations side by side (the paper's Figs.
     15-17), each normalised to its own maximum so CWT, SPWVD and S-transform share one colour
     scale (0-1) when ``shared_scale`` (their absolute units differ).
+
+    Parameters
+    ----------
+    tfrs : sequence of TimeFrequency
+    shared_scale : bool
+        Normalise each to its maximum and draw all on 0-1.
+    fmax : float, optional
+        Top of the frequency axis (Hz).
+    axes : sequence of Axes, optional
+        One per transform; default a new figure with one row each.
 
     Returns
     -------
@@ -277,10 +303,8 @@ def plot_time_frequency(
     >>> len(fig.axes)  # two images and their colour bars
     4
     """
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(len(tfrs), 1, figsize=(7.0, 2.6 * len(tfrs)), layout="constrained", squeeze=False)
-    for ax, tfr in zip(axes[:, 0], tfrs):
+    fig, panels = _panels(axes, len(tfrs), 2.6)
+    for ax, tfr in zip(panels, tfrs):
         m = tfr.magnitude
         if shared_scale:
             m = m / m.max() if m.max() > 0 else m
@@ -291,7 +315,7 @@ def plot_time_frequency(
         ax.set_title({"cwt": "CWT", "spwvd": "SPWVD", "stransform": "S-transform"}.get(tfr.kind, tfr.kind))
         if fmax is not None:
             ax.set_ylim(tfr.f[0], fmax)
-    axes[-1, 0].set_xlabel("time (s)")
+    panels[-1].set_xlabel("time (s)")
     return fig
 
 
@@ -299,24 +323,23 @@ def plot_max_components(
     components: Sequence[MaxComponent],
     *,
     expected_period: float | None = None,
+    axes: Sequence[matplotlib.axes.Axes] | None = None,
 ) -> Any:
     """The maximum over frequency of each TFR against time with its peaks (the paper's Fig.
     18), one panel per transform, with dotted lines every ``expected_period`` (s) from the
-    first peak (0.025 s: one revolution of the cracked pinion at 2400 rpm).
+    first peak (0.025 s: one revolution of the cracked pinion at 2400 rpm). ``axes``: one per
+    component, default a new figure.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(len(components), 1, figsize=(7.0, 2.2 * len(components)), layout="constrained",
-                             squeeze=False, sharex=True)
-    for ax, m in zip(axes[:, 0], components):
+    fig, panels = _panels(axes, len(components), 2.2)
+    for ax, m in zip(panels, components):
         m.plot(ax=ax, expected_period=expected_period)
         ax.set_ylabel(f"max |{m.kind}|")
         ax.set_xlabel("")
-    axes[-1, 0].set_xlabel("time (s)")
+    panels[-1].set_xlabel("time (s)")
     return fig
 
 
@@ -326,17 +349,17 @@ def plot_residual(
     rotation_frequency: float | None = None,
     fmax: float | None = None,
     unit: str = "",
+    axes: Sequence[matplotlib.axes.Axes] | None = None,
 ) -> Any:
     """The residual signal of :func:`gearsim.residual` in time and frequency (the paper's
     Fig. 12), with dotted lines once per revolution when ``rotation_frequency`` (Hz) is given.
+    ``axes``: two Axes (time, frequency), default a new figure.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    fig, (a0, a1) = plt.subplots(2, 1, figsize=(7.0, 5.0), layout="constrained")
+    fig, (a0, a1) = _panels(axes, 2, 2.5)
     t = np.arange(d.residual.size) / d.fs
     a0.plot(t, d.residual, lw=0.7)
     if rotation_frequency:
