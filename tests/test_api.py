@@ -3,6 +3,7 @@
 import dataclasses
 import pickle
 import subprocess
+from pathlib import Path
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
@@ -91,6 +92,14 @@ def test_concurrent_calls_match_serial(paper_pair):
 
 def test_stubs_match_the_compiled_module():
     out = subprocess.run([sys.executable, "-m", "mypy.stubtest", "gearsim._core"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_package_type_checks_against_its_stubs():
+    # py.typed promises users typed signatures; the package must type-check with them itself
+    package = Path(gearsim.__file__).parent
+    out = subprocess.run([sys.executable, "-m", "mypy", "--ignore-missing-imports", str(package)],
+                         capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
 
 

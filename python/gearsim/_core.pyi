@@ -29,52 +29,94 @@ __all__ = [
 
 __version__: str
 
+# Read-only members: the Python classes are frozen dataclasses.
 class _GearLike(Protocol):
-    teeth: int
-    module: float
-    face_width: float
-    bore_radius: float
-    pressure_angle: float
-    youngs_modulus: float
-    poisson_ratio: float
-    addendum_coefficient: float
-    dedendum_coefficient: float
-    tip_radius_coefficient: float
+    @property
+    def teeth(self) -> int: ...
+    @property
+    def module(self) -> float: ...
+    @property
+    def face_width(self) -> float: ...
+    @property
+    def bore_radius(self) -> float: ...
+    @property
+    def pressure_angle(self) -> float: ...
+    @property
+    def youngs_modulus(self) -> float: ...
+    @property
+    def poisson_ratio(self) -> float: ...
+    @property
+    def addendum_coefficient(self) -> float: ...
+    @property
+    def dedendum_coefficient(self) -> float: ...
+    @property
+    def tip_radius_coefficient(self) -> float: ...
 
 class _CrackLike(Protocol):
-    depth: float
-    angle: float
-    tooth: int
-    gear: str
-    measured_from: str
+    @property
+    def depth(self) -> float: ...
+    @property
+    def angle(self) -> float: ...
+    @property
+    def tooth(self) -> int: ...
+    @property
+    def gear(self) -> str: ...
+    @property
+    def measured_from(self) -> str: ...
 
 class _SystemLike(Protocol):
-    pinion_mass: float
-    wheel_mass: float
-    pinion_inertia: float
-    wheel_inertia: float
-    motor_inertia: float
-    load_inertia: float
-    bearing_stiffness: float
-    bearing_damping: float
-    motor_coupling_stiffness: float
-    load_coupling_stiffness: float
-    motor_coupling_damping: float
-    load_coupling_damping: float
-    motor_torque: float
-    pinion_speed: float
-    mesh_damping: str
-    mesh_damping_ratio: float
-    friction_coefficient: float
-    friction_split: str
-    backlash: float
-    contact_gated_damping: bool
-    deadzone_on: str
-    radius: str
-    load: str
-    tvms: str
-    rectangular_pair_stiffness: float
-    root_model: str
+    @property
+    def pinion_mass(self) -> float: ...
+    @property
+    def wheel_mass(self) -> float: ...
+    @property
+    def pinion_inertia(self) -> float: ...
+    @property
+    def wheel_inertia(self) -> float: ...
+    @property
+    def motor_inertia(self) -> float: ...
+    @property
+    def load_inertia(self) -> float: ...
+    @property
+    def bearing_stiffness(self) -> float: ...
+    @property
+    def bearing_damping(self) -> float: ...
+    @property
+    def motor_coupling_stiffness(self) -> float: ...
+    @property
+    def load_coupling_stiffness(self) -> float: ...
+    @property
+    def motor_coupling_damping(self) -> float: ...
+    @property
+    def load_coupling_damping(self) -> float: ...
+    @property
+    def motor_torque(self) -> float: ...
+    @property
+    def pinion_speed(self) -> float: ...
+    @property
+    def mesh_damping(self) -> str: ...
+    @property
+    def mesh_damping_ratio(self) -> float: ...
+    @property
+    def friction_coefficient(self) -> float: ...
+    @property
+    def friction_split(self) -> str: ...
+    @property
+    def backlash(self) -> float: ...
+    @property
+    def contact_gated_damping(self) -> bool: ...
+    @property
+    def deadzone_on(self) -> str: ...
+    @property
+    def radius(self) -> str: ...
+    @property
+    def load(self) -> str: ...
+    @property
+    def tvms(self) -> str: ...
+    @property
+    def rectangular_pair_stiffness(self) -> float: ...
+    @property
+    def root_model(self) -> str: ...
 
 def build_profile() -> str: ...
 def simulate(
@@ -94,7 +136,7 @@ def simulate(
 def pair_stiffness_curve(
     pinion: _GearLike, wheel: _GearLike, system: _SystemLike, crack: _CrackLike | None = None
 ) -> list[tuple[float, float, npt.NDArray[np.float64]]]: ...
-def gear_geometry(gear: _GearLike) -> dict[str, float]: ...
+def gear_geometry(gear: _GearLike) -> dict[str, Any]: ...  # floats, and fillet_coefficients: list[float]
 def pair_geometry(pinion: _GearLike, wheel: _GearLike) -> dict[str, Any]: ...
 def pair_stiffness(
     pinion: _GearLike,
@@ -133,7 +175,7 @@ def indicators(
     rotation_frequency: float,
     sidebands: int,
     baseline_variance: float | None = None,
-) -> dict[str, float]: ...
+) -> dict[str, Any]: ...  # floats, and revolutions: int
 def spwvd(
     x: npt.NDArray[np.float64],
     fs: float,

@@ -39,7 +39,7 @@ def in_open_interval(name: str, value: object, lo: float, hi: float, what: str) 
 def integer(name: str, value: object, minimum: int) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if isinstance(value, numbers.Real) and float(value).is_integer():
-            raise ParameterTypeError(f"{name} must be an int, got {type(value).__name__} {value!r}; pass {int(value)}")
+            raise ParameterTypeError(f"{name} must be an int, got {type(value).__name__} {value!r}; pass {int(float(value))}")
         raise ParameterTypeError(f"{name} must be an int, got {type(value).__name__} {value!r}")
     v = int(value)
     if v < minimum:

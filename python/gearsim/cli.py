@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -66,7 +67,7 @@ def _stiffness(args: argparse.Namespace) -> None:
     cfg = load_config(args.config)
     k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
     d = k.to_dict()
-    arrays = {key: val for key, val in d.items() if isinstance(val, np.ndarray)}
+    arrays: dict[str, Any] = {key: val for key, val in d.items() if isinstance(val, np.ndarray)}
     meta = {key: val for key, val in d.items() if not isinstance(val, np.ndarray)}
     out = args.out if args.out.suffix == ".npz" else args.out.with_suffix(args.out.suffix + ".npz")
     np.savez_compressed(out, meta=np.array(json.dumps(meta)), **arrays)

@@ -128,7 +128,7 @@ class Response:
         meta = {k: val for k, val in self.to_dict().items() if not isinstance(val, np.ndarray)}
         meta["duration"] = len(self.t) / self.fs
         meta["transient"] = float(self.t[0]) if len(self.t) else 0.0
-        arrays = {k: val for k, val in self.to_dict().items() if isinstance(val, np.ndarray)}
+        arrays: dict[str, Any] = {k: val for k, val in self.to_dict().items() if isinstance(val, np.ndarray)}
         np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
         return path if path.suffix == ".npz" else path.with_suffix(path.suffix + ".npz")
 

@@ -62,7 +62,7 @@ class Gear:
     addendum_coefficient: float = field(default=1.0, kw_only=True)
     dedendum_coefficient: float = field(default=1.25, kw_only=True)
     tip_radius_coefficient: float = field(default=0.38, kw_only=True)
-    _geometry: dict[str, float] = field(init=False, repr=False, compare=False, hash=False)
+    _geometry: dict[str, Any] = field(init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         checked = {

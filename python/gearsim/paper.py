@@ -125,7 +125,7 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     pair = GearPair.paper()
     system = System.paper()
     duration = 0.15 if quick else 0.3
-    common = {"system": system, "duration": duration, "transient": 0.1, "output": "measured",
+    common: dict[str, Any] = {"system": system, "duration": duration, "transient": 0.1, "output": "measured",
               "progress": lambda m: log(f"      {m}")}
 
     run.stage("Figs. 3-4: mesh stiffness, healthy and with a growing crack")

@@ -241,7 +241,7 @@ class PairStiffnessCurve:
         return (self.pieces[0][0], self.pieces[-1][1])
 
     def __call__(self, s: float | np.ndarray) -> np.ndarray:
-        s = np.clip(np.asarray(s, dtype=float), *self.domain)
+        s = np.asarray(np.clip(np.asarray(s, dtype=float), *self.domain))
         his = np.array([hi for _, hi, _ in self.pieces])
         piece = np.minimum(np.searchsorted(his, s, side="left"), len(his) - 1)
         out = np.empty_like(s)
