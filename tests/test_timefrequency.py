@@ -253,6 +253,77 @@ def test_float32_output_halves_the_memory():
     assert ok.values.dtype == np.complex64
 
 
+@pytest.mark.parametrize("time_window", [41, 301])  # direct and FFT-convolution smoothing
+def test_spwvd_float32_follows_float64(time_window):
+    # a gear-like record: mesh harmonics, a shaft modulation and noise
+    fs, n = 20_000.0, 2000
+    t = np.arange(n) / fs
+    x = sum(np.cos(2 * np.pi * 1000.0 * k * t) / k for k in (1, 2, 3)) * (1 + 0.3 * np.cos(2 * np.pi * 40.0 * t))
+    x = x + 0.1 * RNG.normal(size=n)
+    kw = dict(n_freqs=512, time_window=time_window, freq_window=127, hop=2, fmax=6000.0)
+    full = gearsim.spwvd(x, fs, **kw)
+    half = gearsim.spwvd(x, fs, dtype="float32", **kw)
+    assert full.values.dtype == np.float64 and half.values.dtype == np.float32
+    assert half.values.nbytes * 2 == full.values.nbytes
+    np.testing.assert_array_equal(half.f, full.f)
+    np.testing.assert_array_equal(half.t, full.t)
+    err = np.abs(half.values - full.values).max() / np.abs(full.values).max()
+    # float32 lag table and column FFTs: measured 1.2e-7 (direct) and 1.5e-7 (FFT path), i.e.
+    # about one float32 epsilon of the peak; 1e-6 leaves room for other FFT plans
+    assert err < 1e-6, err
+
+
+def test_spwvd_float32_memory_check_counts_four_and_eight_bytes():
+    x = RNG.normal(size=1000)
+    rows, cols, nf = 129, 500, 256      # fmax = fs/4 keeps rows 0..128; hop 2
+    need32 = rows * cols * 4 + nf * cols * 8
+    kw = dict(n_freqs=nf, time_window=21, freq_window=101, hop=2, fmax=0.25)
+    with pytest.raises(MemoryLimitError, match=r"SPWVD would need .*or use dtype=\"float32\""):
+        gearsim.spwvd(x, 1.0, memory_limit=need32 * 1.5, **kw)  # float64 needs 2 * need32
+    w = gearsim.spwvd(x, 1.0, memory_limit=need32 * 1.001, dtype="float32", **kw)
+    assert w.values.shape == (rows, cols)
+    with pytest.raises(MemoryLimitError):
+        gearsim.spwvd(x, 1.0, memory_limit=need32 * 0.999, dtype="float32", **kw)
+    with pytest.raises(ParameterError, match="dtype = 'float16' is not one of 'float64', 'float32'"):
+        gearsim.spwvd(x, 1.0, dtype="float16")
+
+
+def test_module_wide_memory_limit():
+    from gearsim import timefrequency as tf
+
+    x = np.zeros(2000)  # a full S-transform: 1001 x 2000 complex128 = 32 MB
+    assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT == 2 * 1024**3
+    previous = tf.set_memory_limit(1e6)
+    try:
+        assert previous == tf.DEFAULT_MEMORY_LIMIT and tf.get_memory_limit() == 1e6
+        for call in (lambda **k: gearsim.stransform(x, 1.0, **k), lambda **k: gearsim.spwvd(x, 1.0, **k),
+                     lambda **k: gearsim.cwt(x, 1.0, np.linspace(0.01, 0.5, 100), **k)):
+            with pytest.raises(MemoryLimitError, match=r"limit 0\.001 GiB"):
+                call()
+            call(memory_limit=1e9)  # a call's own limit wins over the module-wide one
+        assert tf.set_memory_limit(None) == 1e6  # None: back to the default
+        assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT
+    finally:
+        tf.set_memory_limit(previous)
+    with tf.temporary_memory_limit(5e5) as limit:
+        assert limit == 5e5 == tf.get_memory_limit()
+        with pytest.raises(MemoryLimitError, match=r"limit 0\.000 GiB"):
+            gearsim.stransform(x, 1.0)
+    assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT
+    with pytest.raises(KeyError), tf.temporary_memory_limit(1e3):
+        raise KeyError("restored on the way out")
+    assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT
+    for bad, err, msg in ((0, ParameterError, r"memory_limit = 0\.0 is out of range: a finite number > 0 \(bytes\)"),
+                          (-5.0, ParameterError, r"memory_limit = -5\.0 is out of range"),
+                          (float("inf"), ParameterError, r"memory_limit = inf is out of range"),
+                          ("1GB", gearsim.errors.ParameterTypeError, "memory_limit must be a real number")):
+        with pytest.raises(err, match=msg):
+            tf.set_memory_limit(bad)
+        with pytest.raises(err, match=msg):
+            gearsim.stransform(x, 1.0, memory_limit=bad)
+    assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT  # a refused value changes nothing
+
+
 def test_ctrl_c_interrupts_a_long_transform():
     import _thread
     import threading

@@ -145,7 +145,8 @@ def spwvd(
     last_row: int,
     memory_limit: float,
     n_threads: int | None = None,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uintp]]: ...
+    single: bool = False,
+) -> tuple[npt.NDArray[np.float64] | npt.NDArray[np.float32], npt.NDArray[np.float64], npt.NDArray[np.uintp]]: ...
 def stransform(
     x: npt.NDArray[np.float64],
     lo: int,

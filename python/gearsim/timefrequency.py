@@ -4,11 +4,16 @@ time decimation, with a memory check before anything is allocated.
 
 Both work on the analytic signal of a real input (signal spec 2): a real input's mirror image
 at fs/2 - f would otherwise overlay the mesh harmonics.
+
+Every transform takes ``memory_limit`` (bytes); left at None it uses the module-wide limit of
+:func:`set_memory_limit` / :func:`temporary_memory_limit` (default 2 GiB).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -22,10 +27,109 @@ if TYPE_CHECKING:
     import matplotlib.axes
 
 __all__ = ["TimeFrequency", "MaxComponent", "spwvd", "stransform", "istransform", "cwt", "max_component",
-           "DEFAULT_MEMORY_LIMIT"]
+           "DEFAULT_MEMORY_LIMIT", "set_memory_limit", "get_memory_limit", "temporary_memory_limit"]
 
-#: Largest output a transform allocates unless told otherwise (bytes).
+#: Largest output a transform allocates when neither the call nor :func:`set_memory_limit`
+#: says otherwise (bytes).
 DEFAULT_MEMORY_LIMIT = 2 * 1024**3
+
+# Process-wide (shared by all threads), like numpy's print options.
+_memory_limit: float = float(DEFAULT_MEMORY_LIMIT)
+
+
+def _check_limit(limit: object) -> float:
+    return v.positive("memory_limit", limit, "bytes")
+
+
+def set_memory_limit(limit: float | None) -> float:
+    """Set the memory limit used by every transform called with ``memory_limit=None``.
+
+    The setting is process-wide (all threads see it); :func:`temporary_memory_limit` sets it
+    for a ``with`` block only.
+
+    Parameters
+    ----------
+    limit : float or None
+        Bytes, a finite number > 0; None restores :data:`DEFAULT_MEMORY_LIMIT` (2 GiB).
+
+    Returns
+    -------
+    float
+        The previous limit (bytes).
+
+    Raises
+    ------
+    gearsim.errors.ParameterError
+        ``limit`` is not finite or not > 0.
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> from gearsim.timefrequency import set_memory_limit, get_memory_limit
+    >>> previous = set_memory_limit(1e6)          # 1 MB for every transform from now on
+    >>> try:
+    ...     gearsim.stransform(np.zeros(2000), 20000.0)   # 1001 x 2000 complex128 = 32 MB
+    ... except gearsim.errors.MemoryLimitError as e:
+    ...     print(str(e)[:44])
+    this S-transform would need 0.030 GiB (limit
+    >>> set_memory_limit(previous) == 1e6, get_memory_limit() == 2 * 1024**3
+    (True, True)
+    """
+    global _memory_limit
+    new = float(DEFAULT_MEMORY_LIMIT) if limit is None else _check_limit(limit)
+    previous, _memory_limit = _memory_limit, new
+    return previous
+
+
+def get_memory_limit() -> float:
+    """The limit (bytes) that transforms called with ``memory_limit=None`` use.
+
+    Examples
+    --------
+    >>> import gearsim.timefrequency as tf
+    >>> tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT
+    True
+    """
+    return _memory_limit
+
+
+@contextlib.contextmanager
+def temporary_memory_limit(limit: float | None) -> Iterator[float]:
+    """Context manager: :func:`set_memory_limit` for the ``with`` block, then the previous
+    limit again (also on an exception). Process-wide while it lasts, so threads that run
+    transforms meanwhile see it too.
+
+    Parameters
+    ----------
+    limit : float or None
+        Bytes, a finite number > 0 (None: :data:`DEFAULT_MEMORY_LIMIT`).
+
+    Yields
+    ------
+    float
+        The limit in force inside the block (bytes).
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> from gearsim.timefrequency import temporary_memory_limit, get_memory_limit
+    >>> with temporary_memory_limit(1e6):     # 1 MB inside the block only
+    ...     gearsim.stransform(np.zeros(2000), 20000.0)   # 32 MB
+    Traceback (most recent call last):
+    gearsim.errors.MemoryLimitError: this S-transform would need 0.030 GiB (limit 0.001 GiB): ...
+    >>> get_memory_limit() / 1024**3
+    2.0
+    """
+    previous = set_memory_limit(limit)
+    try:
+        yield _memory_limit
+    finally:
+        set_memory_limit(previous)
+
+
+def _limit(memory_limit: object) -> float:
+    """The limit of one call: its own, else the module-wide one."""
+    return _memory_limit if memory_limit is None else _check_limit(memory_limit)
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,8 +228,9 @@ def spwvd(
     hop: int = 1,
     fmin: float = 0.0,
     fmax: float | None = None,
-    memory_limit: float = DEFAULT_MEMORY_LIMIT,
+    memory_limit: float | None = None,
     n_threads: int | None = None,
+    dtype: str = "float64",
 ) -> TimeFrequency:
     """Smoothed pseudo Wigner-Ville distribution of the analytic signal of ``x``.
 
@@ -150,10 +255,16 @@ def spwvd(
         Keep every hop-th time sample.
     fmin, fmax : float
         Band returned (Hz); only those rows are stored.
-    memory_limit : float
-        Bytes; a larger output raises :class:`~gearsim.errors.MemoryLimitError` before allocating.
+    memory_limit : float, optional
+        Bytes; a larger output raises :class:`~gearsim.errors.MemoryLimitError` before
+        allocating. None (default): :func:`get_memory_limit` (2 GiB unless set).
     n_threads : int, optional
         Threads (default: ``RAYON_NUM_THREADS``, else every core). The GIL is released.
+    dtype : {"float64", "float32"}
+        Precision of the output and of the (n_freqs x columns) lag table with its FFTs,
+        the transform's largest buffer (the lag products are smoothed in float64 either
+        way). "float32" halves the memory and the limit check counts 4 + 8 bytes per output
+        value and table entry; it agrees with float64 to ~1.5e-7 of the peak (measured).
 
     Examples
     --------
@@ -162,6 +273,9 @@ def spwvd(
     >>> w = gearsim.spwvd(x, 20000.0, n_freqs=128, time_window=15, freq_window=63)
     >>> w.values.shape, float(w.f[np.argmax(w.values[:, 128])])
     ((128, 256), 1484.375)
+    >>> w32 = gearsim.spwvd(x, 20000.0, n_freqs=128, time_window=15, freq_window=63, dtype="float32")
+    >>> w32.values.dtype, bool(np.abs(w32.values - w.values).max() < 1e-5 * np.abs(w.values).max())
+    (dtype('float32'), True)
     """
     x = _signal(x)
     fs = v.positive("fs", fs, "Hz")
@@ -169,12 +283,15 @@ def spwvd(
     g = _odd_window("time_window", time_window, nf // 10, x.size)
     h = _odd_window("freq_window", freq_window, nf // 4, x.size)
     hop = v.integer("hop", hop, 1)
-    limit = v.positive("memory_limit", memory_limit, "bytes")
+    limit = _limit(memory_limit)
     lo, hi = _band(fs, fmin, fmax, fs / 2, fs / (2 * nf))
     hi = min(hi, nf - 1)
-    values, f, cols = _core.spwvd(x, fs, g, h, nf, hop, lo, hi, limit, _threads(n_threads))
+    if hi < lo:
+        raise ParameterError(f"fmin = {fmin} is out of range: below the last SPWVD row, {hi * fs / (2 * nf)} Hz")
+    single = v.choice("dtype", dtype, ("float64", "float32")) == "float32"
+    values, f, cols = _core.spwvd(x, fs, g, h, nf, hop, lo, hi, limit, _threads(n_threads), single)
     return TimeFrequency(t=cols / fs, f=f, values=values, kind="spwvd", fs=fs,
-                         params={"time_window": g, "freq_window": h, "n_freqs": nf, "hop": hop})
+                         params={"time_window": g, "freq_window": h, "n_freqs": nf, "hop": hop, "dtype": dtype})
 
 
 def stransform(
@@ -185,7 +302,7 @@ def stransform(
     fmax: float | None = None,
     gamma: float = 1.0,
     hop: int = 1,
-    memory_limit: float = DEFAULT_MEMORY_LIMIT,
+    memory_limit: float | None = None,
     n_threads: int | None = None,
     dtype: str = "float64",
 ) -> TimeFrequency:
@@ -206,8 +323,9 @@ def stransform(
         resolution).
     hop : int
         Keep every hop-th time sample.
-    memory_limit : float
-        Bytes (the full transform of 1 s at 20 kHz is 3.2 GB).
+    memory_limit : float, optional
+        Bytes (the full transform of 1 s at 20 kHz is 3.2 GB); None (default):
+        :func:`get_memory_limit`.
     n_threads : int, optional
         Threads over the rows (default: ``RAYON_NUM_THREADS``, else every core).
     dtype : {"float64", "float32"}
@@ -226,7 +344,7 @@ def stransform(
     fs = v.positive("fs", fs, "Hz")
     gamma = v.positive("gamma", gamma, "dimensionless")
     hop = v.integer("hop", hop, 1)
-    limit = v.positive("memory_limit", memory_limit, "bytes")
+    limit = _limit(memory_limit)
     lo, hi = _band(fs, fmin, fmax, fs / 2, fs / x.size)
     hi = min(hi, x.size // 2)
     single = v.choice("dtype", dtype, ("float64", "float32")) == "float32"
@@ -244,7 +362,7 @@ def cwt(
     omega0: float = 6.0,
     normalization: str = "l1",
     hop: int = 1,
-    memory_limit: float = DEFAULT_MEMORY_LIMIT,
+    memory_limit: float | None = None,
     n_threads: int | None = None,
     dtype: str = "float64",
 ) -> TimeFrequency:
@@ -295,7 +413,7 @@ def cwt(
     if bad.any():
         raise ParameterError(f"freqs = {f[bad][0]} is out of range: 0 < f <= fs/2 = {fs / 2} Hz")
     hop = v.integer("hop", hop, 1)
-    limit = v.positive("memory_limit", memory_limit, "bytes")
+    limit = _limit(memory_limit)
     single = v.choice("dtype", dtype, ("float64", "float32")) == "float32"
     values = _core.cwt(x, fs, np.ascontiguousarray(f), omega0, normalization, hop, limit, _threads(n_threads), single)
     return TimeFrequency(t=np.arange(0, x.size, hop) / fs, f=f.copy(), values=values, kind="cwt", fs=fs,

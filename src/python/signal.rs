@@ -1,10 +1,10 @@
 //! Bindings of the signal kernels (the Python layer validates the arguments first).
 use super::errors::to_py;
-use crate::signal::{analytic, cwt as wavelet, indicators as ind, spectrum, tfr, tsa as sync};
+use crate::signal::{Double, Precision, Single, analytic, cwt as wavelet, indicators as ind, spectrum, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rustfft::num_complex::{Complex32, Complex64};
+use rustfft::num_complex::{Complex, Complex64};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Condvar, Mutex};
 use std::time::Duration;
@@ -109,9 +109,53 @@ pub fn indicators<'py>(
     Ok(d)
 }
 
-/// SPWVD rows first_row..=last_row at every hop-th sample: (values (rows, cols), freqs, column sample indices).
+/// A transform that can store its output in either precision (dtype "float64" or
+/// "float32"); `in_precision` picks one at run time, so each kernel is written once.
+trait Transform<P: Precision>: Sync {
+    type Item: numpy::Element + Send;
+    fn run(&self, cancel: &AtomicBool) -> crate::error::Result<Vec<Self::Item>>;
+}
+
+/// Runs `kernel` in single or double precision on `pool` (interruptibly, the GIL released)
+/// and returns its row-major output as a (rows, cols) array.
+fn in_precision<'py, K>(py: Python<'py>, pool: &Option<rayon::ThreadPool>, shape: (usize, usize), single: bool, kernel: &K) -> PyResult<Bound<'py, PyAny>>
+where
+    K: Transform<Single> + Transform<Double>,
+{
+    if single {
+        array2(py, shape, interruptible(py, pool, |c| <K as Transform<Single>>::run(kernel, c))?)
+    } else {
+        array2(py, shape, interruptible(py, pool, |c| <K as Transform<Double>>::run(kernel, c))?)
+    }
+}
+
+/// A (rows, cols) array of row-major values.
+fn array2<'py, T: numpy::Element>(py: Python<'py>, shape: (usize, usize), v: Vec<T>) -> PyResult<Bound<'py, PyAny>> {
+    let arr = numpy::ndarray::Array2::from_shape_vec(shape, v)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("gearsim internal error: {e}")))?;
+    Ok(arr.into_pyarray(py).into_any())
+}
+
+struct Spwvd {
+    x: Vec<f64>,
+    fs: f64,
+    options: tfr::SpwvdOptions,
+}
+
+impl<P: Precision> Transform<P> for Spwvd
+where
+    P::Real: numpy::Element,
+{
+    type Item = P::Real;
+    fn run(&self, cancel: &AtomicBool) -> crate::error::Result<Vec<P::Real>> {
+        tfr::spwvd::<P>(&self.x, self.fs, &self.options, cancel)
+    }
+}
+
+/// SPWVD rows first_row..=last_row at every hop-th sample: (values (rows, cols) float64 or
+/// (single=True) float32, freqs, column sample indices).
 #[pyfunction]
-#[pyo3(signature = (x, fs, g, h, n_freqs, hop, first_row, last_row, memory_limit, n_threads=None))]
+#[pyo3(signature = (x, fs, g, h, n_freqs, hop, first_row, last_row, memory_limit, n_threads=None, single=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn spwvd<'py>(
     py: Python<'py>,
@@ -125,30 +169,47 @@ pub fn spwvd<'py>(
     last_row: usize,
     memory_limit: f64,
     n_threads: Option<usize>,
-) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<usize>>)> {
-    let v = x.as_array().to_vec();
-    let o = tfr::SpwvdOptions {
-        g: g.as_array().to_vec(),
-        h: h.as_array().to_vec(),
-        n_freqs,
-        hop,
-        first_row,
-        last_row,
-        memory_limit,
+    single: bool,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<usize>>)> {
+    let kernel = Spwvd {
+        x: x.as_array().to_vec(),
+        fs,
+        options: tfr::SpwvdOptions {
+            g: g.as_array().to_vec(),
+            h: h.as_array().to_vec(),
+            n_freqs,
+            hop,
+            first_row,
+            last_row,
+            memory_limit,
+        },
     };
+    if last_row < first_row {
+        return Err(to_py(py, crate::error::GearError::parameter("last_row", last_row as f64, format!("a row >= first_row = {first_row}"))));
+    }
+    let (cols, freqs) = tfr::spwvd_axes(kernel.x.len(), fs, &kernel.options);
     let p = pool(n_threads)?;
-    let (values, freqs, cols) = interruptible(py, &p, |c| tfr::spwvd(&v, fs, &o, c))?;
-    let shape = (last_row + 1 - first_row, cols.len());
-    let arr = numpy::ndarray::Array2::from_shape_vec(shape, values)
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("gearsim internal error: {e}")))?;
-    Ok((arr.into_pyarray(py), freqs.into_pyarray(py), cols.into_pyarray(py)))
+    let values = in_precision(py, &p, (last_row + 1 - first_row, cols.len()), single, &kernel)?;
+    Ok((values, freqs.into_pyarray(py), cols.into_pyarray(py)))
 }
 
-/// A (rows, cols) complex array of f64 or f32 samples.
-fn complex_rows<'py, T: numpy::Element>(py: Python<'py>, shape: (usize, usize), v: Vec<T>) -> PyResult<Bound<'py, PyAny>> {
-    let arr = numpy::ndarray::Array2::from_shape_vec(shape, v)
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("gearsim internal error: {e}")))?;
-    Ok(arr.into_pyarray(py).into_any())
+struct STransform {
+    x: Vec<f64>,
+    lo: usize,
+    hi: usize,
+    gamma: f64,
+    hop: usize,
+    memory_limit: f64,
+}
+
+impl<P: Precision> Transform<P> for STransform
+where
+    Complex<P::Real>: numpy::Element,
+{
+    type Item = Complex<P::Real>;
+    fn run(&self, cancel: &AtomicBool) -> crate::error::Result<Vec<Self::Item>> {
+        tfr::stransform::<P>(&self.x, self.lo, self.hi, self.gamma, self.hop, self.memory_limit, cancel)
+    }
 }
 
 /// S-transform rows lo..=hi (FFT bins) at every hop-th sample, complex (rows, cols),
@@ -167,16 +228,12 @@ pub fn stransform<'py>(
     n_threads: Option<usize>,
     single: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let v = x.as_array().to_vec();
-    let shape = (hi + 1 - lo, v.len().div_ceil(hop.max(1)));
-    let p = pool(n_threads)?;
-    if single {
-        let values = interruptible(py, &p, |c| tfr::stransform::<Complex32>(&v, lo, hi, gamma, hop, memory_limit, c))?;
-        complex_rows(py, shape, values)
-    } else {
-        let values = interruptible(py, &p, |c| tfr::stransform::<Complex64>(&v, lo, hi, gamma, hop, memory_limit, c))?;
-        complex_rows(py, shape, values)
+    if hi < lo {
+        return Err(to_py(py, crate::error::GearError::parameter("hi", hi as f64, format!("a row >= lo = {lo}"))));
     }
+    let kernel = STransform { x: x.as_array().to_vec(), lo, hi, gamma, hop, memory_limit };
+    let shape = (hi + 1 - lo, kernel.x.len().div_ceil(hop.max(1)));
+    in_precision(py, &pool(n_threads)?, shape, single, &kernel)
 }
 
 /// Inverse of a full-band, full-rate S-transform of a length-n signal.
@@ -248,6 +305,26 @@ fn interruptible<T: Send>(
     })
 }
 
+struct Cwt {
+    x: Vec<f64>,
+    fs: f64,
+    freqs: Vec<f64>,
+    omega0: f64,
+    norm: wavelet::Normalization,
+    hop: usize,
+    memory_limit: f64,
+}
+
+impl<P: Precision> Transform<P> for Cwt
+where
+    Complex<P::Real>: numpy::Element,
+{
+    type Item = Complex<P::Real>;
+    fn run(&self, cancel: &AtomicBool) -> crate::error::Result<Vec<Self::Item>> {
+        wavelet::cwt::<P>(&self.x, self.fs, &self.freqs, self.omega0, self.norm, self.hop, self.memory_limit, cancel)
+    }
+}
+
 /// CWT rows at `freqs` (Hz), complex (rows, cols), complex128 or (single=True) complex64.
 #[pyfunction]
 #[pyo3(signature = (x, fs, freqs, omega0, normalization, hop, memory_limit, n_threads=None, single=false))]
@@ -264,20 +341,12 @@ pub fn cwt<'py>(
     n_threads: Option<usize>,
     single: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let v = x.as_array().to_vec();
-    let f = freqs.as_array().to_vec();
     let norm = match normalization {
         "l1" => wavelet::Normalization::L1,
         "l2" => wavelet::Normalization::L2,
         _ => return Err(to_py(py, crate::error::GearError::parameter("normalization", f64::NAN, "\"l1\" or \"l2\""))),
     };
-    let p = pool(n_threads)?;
-    let shape = (f.len(), v.len().div_ceil(hop.max(1)));
-    if single {
-        let values = interruptible(py, &p, |c| wavelet::cwt::<Complex32>(&v, fs, &f, omega0, norm, hop, memory_limit, c))?;
-        complex_rows(py, shape, values)
-    } else {
-        let values = interruptible(py, &p, |c| wavelet::cwt::<Complex64>(&v, fs, &f, omega0, norm, hop, memory_limit, c))?;
-        complex_rows(py, shape, values)
-    }
+    let kernel = Cwt { x: x.as_array().to_vec(), fs, freqs: freqs.as_array().to_vec(), omega0, norm, hop, memory_limit };
+    let shape = (kernel.freqs.len(), kernel.x.len().div_ceil(hop.max(1)));
+    in_precision(py, &pool(n_threads)?, shape, single, &kernel)
 }

@@ -9,12 +9,12 @@
 //! The admissibility correction exp(-w0^2 / 2) is below 1.6e-8 for w0 = 6 and is left out.
 
 use super::tfr::check_memory;
-use super::{OutputSample, check_fs, check_signal};
+use super::{Precision, check_fs, check_signal};
 use crate::error::{GearError, Result};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use rustfft::FftPlanner;
-use rustfft::num_complex::Complex64;
+use rustfft::num_complex::{Complex, Complex64};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Normalization {
@@ -24,7 +24,7 @@ pub enum Normalization {
 
 /// Rows of the CWT at `freqs` (Hz), every `hop`-th sample, row-major complex.
 #[allow(clippy::too_many_arguments)]
-pub fn cwt<T: OutputSample>(
+pub fn cwt<P: Precision>(
     x: &[f64],
     fs: f64,
     freqs: &[f64],
@@ -33,7 +33,7 @@ pub fn cwt<T: OutputSample>(
     hop: usize,
     memory_limit: f64,
     cancel: &AtomicBool,
-) -> Result<Vec<T>> {
+) -> Result<Vec<Complex<P::Real>>> {
     check_signal("x", x)?;
     check_fs(fs)?;
     if !(omega0.is_finite() && omega0 >= 3.0) {
@@ -49,7 +49,7 @@ pub fn cwt<T: OutputSample>(
     let m = (2 * n).next_power_of_two();
     check_memory(
         "this CWT",
-        (freqs.len() * cols * T::BYTES) as f64 + m as f64 * 16.0 * (rayon::current_num_threads() as f64 + 1.0),
+        (freqs.len() * cols * 2 * P::REAL_BYTES) as f64 + m as f64 * 16.0 * (rayon::current_num_threads() as f64 + 1.0),
         memory_limit,
         "use fewer frequencies, raise hop, or dtype=\"float32\"",
     )?;
@@ -59,7 +59,7 @@ pub fn cwt<T: OutputSample>(
     let mut spec: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).chain(std::iter::repeat_n(Complex64::new(0.0, 0.0), m - n)).collect();
     fwd.process(&mut spec);
     let dw = 2.0 * std::f64::consts::PI * fs / m as f64; // rad/s per bin
-    let rows: Vec<Vec<T>> = freqs
+    let rows: Vec<Vec<Complex<P::Real>>> = freqs
         .par_iter()
         .map(|&f| {
             if cancel.load(Ordering::Relaxed) {
@@ -78,7 +78,7 @@ pub fn cwt<T: OutputSample>(
                 }
             }
             inv.process(&mut buf);
-            buf.into_iter().take(n).step_by(hop).map(T::from_c64).collect()
+            buf.into_iter().take(n).step_by(hop).map(P::complex).collect()
         })
         .collect();
     if cancel.load(Ordering::Relaxed) {
@@ -96,7 +96,7 @@ mod tests {
         let fs = 20000.0;
         let x: Vec<f64> = (0..4000).map(|i| 2.0 * (2.0 * std::f64::consts::PI * 1000.0 * i as f64 / fs).cos()).collect();
         let freqs = [800.0, 1000.0, 1200.0];
-        let w: Vec<Complex64> = cwt(&x, fs, &freqs, 6.0, Normalization::L1, 1, 1e9, &AtomicBool::new(false)).unwrap();
+        let w = cwt::<crate::signal::Double>(&x, fs, &freqs, 6.0, Normalization::L1, 1, 1e9, &AtomicBool::new(false)).unwrap();
         let mid = |r: usize| w[r * 4000 + 2000].norm();
         assert!((mid(1) - 2.0).abs() < 1e-6, "{}", mid(1));
         assert!(mid(0) < mid(1) && mid(2) < mid(1));

@@ -9,6 +9,7 @@ pub mod tfr;
 pub mod tsa;
 
 use crate::error::{GearError, Result};
+use rustfft::num_complex::{Complex, Complex64};
 
 /// Rejects empty input and NaN or infinite samples, naming the first bad index.
 pub fn check_signal(name: &'static str, x: &[f64]) -> Result<()> {
@@ -26,23 +27,42 @@ pub fn check_fs(fs: f64) -> Result<()> {
     if fs.is_finite() && fs > 0.0 { Ok(()) } else { Err(GearError::parameter("fs", fs, "a finite frequency > 0 (Hz)")) }
 }
 
-/// Output precision of a complex transform: the rows are computed in f64 and stored as
-/// `T` as soon as each is done, so float32 output halves the memory that stays allocated.
-pub trait OutputSample: Copy + Send + Sync {
-    const BYTES: usize;
-    fn from_c64(v: rustfft::num_complex::Complex64) -> Self;
+/// Precision of a transform's stored output (Python `dtype="float64"` or `"float32"`).
+/// The S-transform and the CWT compute each row in f64 and store it as `Complex<Real>` as
+/// soon as it is done; the SPWVD also keeps its (N_f x columns) lag table in `Complex<Real>`
+/// and runs the column FFTs in `Real`, since that table is its largest allocation. Float32
+/// therefore halves the memory that stays allocated, and the memory checks count
+/// `REAL_BYTES` per real value.
+pub trait Precision: Send + Sync + 'static {
+    type Real: rustfft::FftNum + rustfft::num_traits::Float;
+    const REAL_BYTES: usize;
+    fn real(v: f64) -> Self::Real;
+    fn complex(v: Complex64) -> Complex<Self::Real>;
 }
 
-impl OutputSample for rustfft::num_complex::Complex64 {
-    const BYTES: usize = 16;
-    fn from_c64(v: rustfft::num_complex::Complex64) -> Self {
+/// float64 / complex128.
+pub struct Double;
+/// float32 / complex64.
+pub struct Single;
+
+impl Precision for Double {
+    type Real = f64;
+    const REAL_BYTES: usize = 8;
+    fn real(v: f64) -> f64 {
+        v
+    }
+    fn complex(v: Complex64) -> Complex64 {
         v
     }
 }
 
-impl OutputSample for rustfft::num_complex::Complex32 {
-    const BYTES: usize = 8;
-    fn from_c64(v: rustfft::num_complex::Complex64) -> Self {
-        rustfft::num_complex::Complex32::new(v.re as f32, v.im as f32)
+impl Precision for Single {
+    type Real = f32;
+    const REAL_BYTES: usize = 4;
+    fn real(v: f64) -> f32 {
+        v as f32
+    }
+    fn complex(v: Complex64) -> Complex<f32> {
+        Complex::new(v.re as f32, v.im as f32)
     }
 }

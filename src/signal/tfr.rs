@@ -5,12 +5,12 @@
 //! before allocating.
 
 use super::analytic::analytic_signal;
-use super::{OutputSample, check_fs, check_signal};
+use super::{Precision, check_fs, check_signal};
 use crate::error::{GearError, Result};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use rustfft::FftPlanner;
-use rustfft::num_complex::Complex64;
+use rustfft::num_complex::{Complex, Complex64};
 
 /// Bytes a transform would allocate, checked against `limit` before any allocation.
 pub fn check_memory(what: &str, bytes: f64, limit: f64, advice: &str) -> Result<()> {
@@ -112,8 +112,18 @@ impl Smoother {
     }
 }
 
-/// SPWVD of the analytic signal of x: row-major (rows, columns) f64 and the row frequencies.
-pub fn spwvd(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &AtomicBool) -> Result<(Vec<f64>, Vec<f64>, Vec<usize>)> {
+/// Sample indices of the SPWVD columns (every `hop`-th sample of a length-n record) and the
+/// frequencies of rows first_row..=last_row (Hz).
+pub fn spwvd_axes(n: usize, fs: f64, o: &SpwvdOptions) -> (Vec<usize>, Vec<f64>) {
+    let cols = (0..n).step_by(o.hop.max(1)).collect();
+    let freqs = (o.first_row..=o.last_row).map(|k| k as f64 * fs / (2.0 * o.n_freqs as f64)).collect();
+    (cols, freqs)
+}
+
+/// SPWVD of the analytic signal of x: row-major (rows, columns), columns at
+/// `spwvd_axes(..).0`. The lag products are smoothed in f64 (O(N) memory); the
+/// (N_f x columns) lag table, its column FFTs and the output are in `P::Real`.
+pub fn spwvd<P: Precision>(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &AtomicBool) -> Result<Vec<P::Real>> {
     check_signal("x", x)?;
     check_fs(fs)?;
     let n = x.len();
@@ -126,13 +136,16 @@ pub fn spwvd(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &AtomicBool) -> Resul
         }
     }
     let nf = o.n_freqs;
-    let cols: Vec<usize> = (0..n).step_by(o.hop.max(1)).collect();
+    let (cols, _) = spwvd_axes(n, fs, o);
     let rows = o.last_row + 1 - o.first_row;
+    // the output (rows x cols reals) and the lag table (N_f x cols complex) live together
+    // while the table's columns are copied out
+    let b = P::REAL_BYTES as f64;
     check_memory(
         "this SPWVD",
-        (rows * cols.len()) as f64 * 8.0 + (nf * cols.len()) as f64 * 16.0,
+        (rows * cols.len()) as f64 * b + (nf * cols.len()) as f64 * 2.0 * b,
         o.memory_limit,
-        "narrow the band (fmin, fmax), raise hop, or lower n_freqs",
+        "narrow the band (fmin, fmax), raise hop, lower n_freqs, or use dtype=\"float32\"",
     )?;
     let z = analytic_signal(x)?;
     let lh = (o.h.len() - 1) / 2;
@@ -144,7 +157,8 @@ pub fn spwvd(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &AtomicBool) -> Resul
     let half = (nf as f64 / 2.0).round() as usize;
     let m_max = lh.min(half.saturating_sub(1));
     let smoother = Smoother::new(&o.g, n, cols.len());
-    let mut r = vec![Complex64::new(0.0, 0.0); nf * cols.len()];
+    let zero = P::complex(Complex64::new(0.0, 0.0));
+    let mut r = vec![zero; nf * cols.len()];
     let mut prod = vec![Complex64::new(0.0, 0.0); n];
     let mut sm = vec![Complex64::new(0.0, 0.0); cols.len()];
     let lag = |m: usize, prod: &mut Vec<Complex64>, sm: &mut Vec<Complex64>| -> bool {
@@ -167,10 +181,10 @@ pub fn spwvd(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &AtomicBool) -> Resul
         for (c, v) in sm.iter().enumerate() {
             let col = &mut r[c * nf..(c + 1) * nf];
             if m == 0 {
-                col[0] = *v;
+                col[0] = P::complex(*v);
             } else {
-                col[m] = *v * h[lh + m];
-                col[nf - m] = v.conj() * h[lh - m];
+                col[m] = P::complex(*v * h[lh + m]);
+                col[nf - m] = P::complex(v.conj() * h[lh - m]);
             }
         }
     }
@@ -179,26 +193,25 @@ pub fn spwvd(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &AtomicBool) -> Resul
         for (c, v) in sm.iter().enumerate() {
             let t = cols[c];
             if t + half < n && t >= half {
-                r[c * nf + half] = 0.5 * (*v * h[lh + half] + v.conj() * h[lh - half]);
+                r[c * nf + half] = P::complex(0.5 * (*v * h[lh + half] + v.conj() * h[lh - half]));
             }
         }
     }
-    let fft = FftPlanner::<f64>::new().plan_fft_forward(nf);
+    let fft = FftPlanner::<P::Real>::new().plan_fft_forward(nf);
     r.par_chunks_mut(nf).for_each(|col| fft.process(col));
-    let mut out = vec![0.0; rows * cols.len()];
+    let mut out = vec![P::real(0.0); rows * cols.len()];
     for (c, col) in r.chunks(nf).enumerate() {
         for k in o.first_row..=o.last_row {
             out[(k - o.first_row) * cols.len() + c] = col[k].re;
         }
     }
-    let freqs = (o.first_row..=o.last_row).map(|k| k as f64 * fs / (2.0 * nf as f64)).collect();
-    Ok((out, freqs, cols))
+    Ok(out)
 }
 
 /// S-transform rows `lo..=hi` (FFT bins, f = k fs / N) at every `hop`-th sample, row-major,
 /// with Gaussian windows exp(-2 pi^2 m^2 gamma^2 / k^2) on the analytic spectrum; row 0 is the
 /// mean (PyPI `stockwell` v1.2 convention: |S| = A on the row of a cosine of amplitude A).
-pub fn stransform<T: OutputSample>(x: &[f64], lo: usize, hi: usize, gamma: f64, hop: usize, memory_limit: f64, cancel: &AtomicBool) -> Result<Vec<T>> {
+pub fn stransform<P: Precision>(x: &[f64], lo: usize, hi: usize, gamma: f64, hop: usize, memory_limit: f64, cancel: &AtomicBool) -> Result<Vec<Complex<P::Real>>> {
     check_signal("x", x)?;
     let n = x.len();
     if !(gamma.is_finite() && gamma > 0.0) {
@@ -207,7 +220,7 @@ pub fn stransform<T: OutputSample>(x: &[f64], lo: usize, hi: usize, gamma: f64, 
     let cols = n.div_ceil(hop.max(1));
     check_memory(
         "this S-transform",
-        ((hi + 1 - lo) * cols * T::BYTES) as f64 + n as f64 * 32.0,
+        ((hi + 1 - lo) * cols * 2 * P::REAL_BYTES) as f64 + n as f64 * 32.0,
         memory_limit,
         "narrow the band (fmin, fmax), raise hop, or use dtype=\"float32\"",
     )?;
@@ -225,14 +238,14 @@ pub fn stransform<T: OutputSample>(x: &[f64], lo: usize, hi: usize, gamma: f64, 
     let mean = x.iter().sum::<f64>() / n as f64;
     let hop = hop.max(1);
     // rows are independent: one IFFT each, in parallel
-    let rows: Vec<Vec<T>> = (lo..=hi)
+    let rows: Vec<Vec<Complex<P::Real>>> = (lo..=hi)
         .into_par_iter()
         .map(|k| {
             if cancel.load(Ordering::Relaxed) {
                 return Vec::new();
             }
             if k == 0 {
-                return vec![T::from_c64(Complex64::new(mean, 0.0)); cols];
+                return vec![P::complex(Complex64::new(mean, 0.0)); cols];
             }
             let kf = k as f64;
             // Gaussian g[m] = exp(-a m^2) by the recurrence g[m+1] = g[m] e^(-a) e^(-2am)
@@ -258,7 +271,7 @@ pub fn stransform<T: OutputSample>(x: &[f64], lo: usize, hi: usize, gamma: f64, 
                 }
             }
             ifft.process(&mut buf);
-            buf.iter().step_by(hop).map(|v| T::from_c64(v / n as f64)).collect()
+            buf.iter().step_by(hop).map(|v| P::complex(v / n as f64)).collect()
         })
         .collect();
     if cancel.load(Ordering::Relaxed) {
@@ -289,12 +302,13 @@ pub fn istransform(s: &[Complex64], n: usize) -> Result<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::signal::{Double, Single};
 
     #[test]
     fn stransform_of_a_cosine_reads_its_amplitude_and_inverts() {
         let n = 128;
         let x: Vec<f64> = (0..n).map(|i| 3.0 * (2.0 * std::f64::consts::PI * 10.0 * i as f64 / n as f64).cos() + 0.5).collect();
-        let s: Vec<Complex64> = stransform(&x, 0, n / 2, 1.0, 1, 1e9, &AtomicBool::new(false)).unwrap();
+        let s = stransform::<Double>(&x, 0, n / 2, 1.0, 1, 1e9, &AtomicBool::new(false)).unwrap();
         for j in 0..n {
             // the k = 10 Gaussian reaches the mean (10 bins away) with weight exp(-2 pi^2) ~ 3e-9
             assert!((s[10 * n + j].norm() - 3.0).abs() < 1e-8);
@@ -309,6 +323,24 @@ mod tests {
     #[test]
     fn memory_limit_is_checked_before_allocating() {
         let x = vec![0.0; 20000];
-        assert!(matches!(stransform::<Complex64>(&x, 0, 10000, 1.0, 1, 2.0 * 1073741824.0, &AtomicBool::new(false)), Err(GearError::Memory(_))));
+        assert!(matches!(stransform::<Double>(&x, 0, 10000, 1.0, 1, 2.0 * 1073741824.0, &AtomicBool::new(false)), Err(GearError::Memory(_))));
+    }
+
+    #[test]
+    fn spwvd_in_single_precision_follows_double() {
+        let n = 512;
+        let x: Vec<f64> = (0..n).map(|i| (0.3 * i as f64 + 2e-4 * (i * i) as f64).cos() + 0.2 * (1.1 * i as f64).sin()).collect();
+        let o = SpwvdOptions { g: vec![0.5, 1.0, 0.5], h: vec![1.0; 63], n_freqs: 128, hop: 3, first_row: 4, last_row: 100, memory_limit: 1e9 };
+        let cancel = AtomicBool::new(false);
+        let d = spwvd::<Double>(&x, 1.0, &o, &cancel).unwrap();
+        let s = spwvd::<Single>(&x, 1.0, &o, &cancel).unwrap();
+        let peak = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = d.iter().zip(&s).map(|(a, b)| (a - *b as f64).abs()).fold(0.0, f64::max);
+        // f32 storage of the lag table and an f32 FFT of 128 points: a few f32 epsilons
+        assert!(worst < 1e-6 * peak, "{worst:e} of {peak}");
+        // the memory check counts 4 + 8 bytes per column and row in single precision
+        let tight = SpwvdOptions { memory_limit: (97 * 171 * 4 + 128 * 171 * 8) as f64, ..o };
+        assert!(spwvd::<Single>(&x, 1.0, &tight, &cancel).is_ok());
+        assert!(matches!(spwvd::<Double>(&x, 1.0, &tight, &cancel), Err(GearError::Memory(_))));
     }
 }
