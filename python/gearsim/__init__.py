@@ -17,6 +17,7 @@ from __future__ import annotations
 from . import errors, plot
 from ._core import __version__
 from .crack import Crack, CrackGeometry
+from .batch import simulate_many
 from .dynamics import Response, load, simulate
 from .errors import GearsimError
 from .gears import Gear, GearPair
@@ -60,6 +61,7 @@ __all__ = [
     "System",
     "PairStiffnessCurve",
     "simulate",
+    "simulate_many",
     "Response",
     "load",
     "spectrum",

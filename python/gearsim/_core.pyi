@@ -25,6 +25,7 @@ __all__ = [
     "pair_stiffness",
     "pair_stiffness_curve",
     "simulate",
+    "simulate_many",
 ]
 
 __version__: str
@@ -91,6 +92,9 @@ def simulate(
     initial_state: npt.NDArray[np.float64] | None = None,
     method: str = "auto",
 ) -> dict[str, Any]: ...
+def simulate_many(
+    cases: list[tuple[Any, ...]], n_threads: int | None = None
+) -> list[dict[str, Any] | BaseException]: ...
 def pair_stiffness_curve(
     pinion: _GearLike, wheel: _GearLike, system: _SystemLike, crack: _CrackLike | None = None
 ) -> list[tuple[float, float, npt.NDArray[np.float64]]]: ...

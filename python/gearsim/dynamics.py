@@ -263,6 +263,36 @@ def simulate(
     >>> bool(np.all(r.x_p == 0))  # no friction: no off-line-of-action motion
     True
     """
+    job = _prepare(system, duration, fs, crack, friction, backlash, rtol, atol, output, transient, method, max_steps,
+                   initial_state)
+    return job.finish(_core.simulate(*job.arguments))
+
+
+@dataclass(frozen=True, eq=False)
+class _Job:
+    """One validated simulation: the arguments of ``_core.simulate`` and what turns its
+    output into a :class:`Response` (shared by :func:`simulate` and
+    :func:`gearsim.simulate_many`, so both run exactly the same computation)."""
+
+    arguments: tuple[Any, ...]
+    system: System
+    crack: Crack | None
+    fs: float
+    rtol: float
+    atol: np.ndarray
+    output: str
+    first: int
+    count: int
+
+    def finish(self, out: dict[str, Any]) -> Response:
+        if self.output == "measured":
+            out = _decimate(out, self.first, self.count, self.fs, self.arguments[5])
+        return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol, **out)
+
+
+def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=None, rtol=1e-8, atol=None,
+             output="points", transient=0.0, method="auto", max_steps=100_000_000, initial_state=None) -> _Job:
+    """Validates :func:`simulate`'s arguments (same defaults) into a :class:`_Job`."""
     if not isinstance(system, System):
         raise ParameterTypeError(f"system must be a gearsim.System, got {type(system).__name__}")
     changes: dict[str, float] = {}
@@ -308,12 +338,15 @@ def simulate(
         if z0.shape != (16,):
             raise ParameterError(f"initial_state has shape {z0.shape}: expected 16 values")
     if output == "points":
-        out = _core.simulate(
-            system.pair.pinion, system.pair.wheel, system, crack, fs, first, count, rtol, atol_arr, steps, z0, method
-        )
+        args = (system.pair.pinion, system.pair.wheel, system, crack, fs, first, count, rtol, atol_arr, steps, z0, method)
     else:
-        out = _measured(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method)
-    return Response(system=system, crack=crack, fs=fs, rtol=rtol, atol=atol_arr, **out)
+        # Integrated at OVERSAMPLING * fs from far enough before the record for the filter.
+        q = OVERSAMPLING
+        half = (len(antialias_filter(q)) - 1) // 2
+        start = max(q * first - half, 0)
+        n_hi = q * (first + count - 1) + half + 1 - start
+        args = (system.pair.pinion, system.pair.wheel, system, crack, q * fs, start, n_hi, rtol, atol_arr, steps, z0, method)
+    return _Job(args, system, crack, fs, rtol, atol_arr, output, first, count)
 
 
 #: Oversampling of ``output="measured"``.
@@ -330,16 +363,13 @@ def antialias_filter(oversampling: int = OVERSAMPLING, taps: int = 251) -> np.nd
     return h / h.sum()
 
 
-def _measured(system, crack, fs, first, count, rtol, atol, steps, z0, method) -> dict[str, Any]:
+def _decimate(out: dict[str, Any], first: int, count: int, fs: float, start: int) -> dict[str, Any]:
+    """Low-pass filters the record integrated at OVERSAMPLING * fs from sample ``start`` and
+    keeps every OVERSAMPLING-th sample: the ``count`` samples from ``first`` at ``fs``."""
     q = OVERSAMPLING
     taps = antialias_filter(q)
     half = (len(taps) - 1) // 2
     lo = q * first - half
-    start = max(lo, 0)
-    n_hi = q * (first + count - 1) + half + 1 - start
-    out = _core.simulate(
-        system.pair.pinion, system.pair.wheel, system, crack, q * fs, start, n_hi, rtol, atol, steps, z0, method
-    )
     result = dict(out)
     for name in _FILTERED:
         x = np.asarray(out[name])

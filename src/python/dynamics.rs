@@ -5,6 +5,8 @@ use super::errors::to_py;
 use super::stiffness::{PyCrack, PyGear};
 use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
+use super::signal::{interruptible, pool};
+use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
 use crate::dynamics::simulate::{self as kernel, Method, STATE_SCALE, Sampling, Tvms};
 use crate::error::GearError;
 use crate::ode::OdeError;
@@ -143,6 +145,61 @@ fn solver_error(py: Python<'_>, msg: String, t: f64) -> PyErr {
     }
 }
 
+/// Reads one case's arguments into the kernel's `Case` (the Python layer has validated them).
+#[allow(clippy::too_many_arguments)]
+fn case_of(
+    pinion: &PyGear,
+    wheel: &PyGear,
+    system: &PySystem,
+    crack: Option<&PyCrack>,
+    fs: f64,
+    first: u64,
+    count: usize,
+    rtol: f64,
+    atol: Option<&[f64]>,
+    max_steps: u64,
+    initial_state: Option<&[f64]>,
+    method: &str,
+) -> Result<Case, GearError> {
+    let (params, tvms) = system.params()?;
+    let crack = crack.map(|c| c.spec()).transpose()?;
+    let atol: SVector<f64, 16> = match atol {
+        Some(v) if v.len() != 16 => return Err(GearError::parameter("atol", v.len() as f64, "a scalar or 16 values (one per state)")),
+        Some(v) => SVector::<f64, 16>::from_iterator(v.iter().copied()),
+        None => SVector::<f64, 16>::from_iterator(STATE_SCALE.iter().map(|s| s * rtol)),
+    };
+    let initial_state = match initial_state {
+        None => None,
+        Some(v) if v.len() != 16 || !v.iter().all(|x| x.is_finite()) => {
+            return Err(GearError::parameter("initial_state", v.len() as f64, "16 finite values"));
+        }
+        Some(v) => Some(SVector::<f64, 16>::from_iterator(v.iter().copied())),
+    };
+    let method = match method {
+        "dop853" => MethodChoice::Dop853,
+        "radau" => MethodChoice::Radau,
+        "auto" => MethodChoice::Auto,
+        _ => return Err(GearError::parameter("method", f64::NAN, "\"auto\", \"dop853\" or \"radau\"")),
+    };
+    Ok(Case {
+        pinion: pinion.spec(),
+        wheel: wheel.spec(),
+        params,
+        tvms,
+        crack,
+        sampling: Sampling { fs, first, count, rtol, atol, max_steps },
+        initial_state,
+        method,
+    })
+}
+
+fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
+    match e {
+        CaseError::Model(g) => to_py(py, g),
+        CaseError::Solver(s) => solver_error(py, ode_message(&s.error), s.time()),
+    }
+}
+
 /// Runs one simulation; returns the record and the model summary as a dict.
 #[pyfunction]
 #[pyo3(signature = (pinion, wheel, system, crack, fs, first, count, rtol, atol=None, max_steps=100_000_000, initial_state=None, method="auto"))]
@@ -162,40 +219,10 @@ pub fn simulate<'py>(
     initial_state: Option<PyReadonlyArray1<'py, f64>>,
     method: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (params, tvms) = system.params().map_err(|e| to_py(py, e))?;
-    let crack = crack.map(|c| c.spec()).transpose().map_err(|e| to_py(py, e))?;
-    let atol: SVector<f64, 16> = match atol {
-        Some(a) => {
-            let v = a.as_array();
-            if v.len() != 16 {
-                return Err(to_py(py, GearError::parameter("atol", v.len() as f64, "a scalar or 16 values (one per state)")));
-            }
-            SVector::<f64, 16>::from_iterator(v.iter().copied())
-        }
-        None => SVector::<f64, 16>::from_iterator(STATE_SCALE.iter().map(|s| s * rtol)),
-    };
-    let model = py
-        .detach(|| kernel::build_model(pinion.spec(), wheel.spec(), params, tvms, crack))
+    let atol = atol.map(|a| a.as_array().to_vec());
+    let z0 = initial_state.map(|a| a.as_array().to_vec());
+    let case = case_of(&pinion, &wheel, &system, crack.as_ref(), fs, first, count, rtol, atol.as_deref(), max_steps, z0.as_deref(), method)
         .map_err(|e| to_py(py, e))?;
-    let z0 = match initial_state {
-        None => kernel::static_state(&model),
-        Some(a) => {
-            let v = a.as_array();
-            if v.len() != 16 || !v.iter().all(|x| x.is_finite()) {
-                return Err(to_py(py, GearError::parameter("initial_state", v.len() as f64, "16 finite values")));
-            }
-            SVector::<f64, 16>::from_iterator(v.iter().copied())
-        }
-    };
-    let sampling = Sampling { fs, first, count, rtol, atol, max_steps };
-    let ratio = kernel::stiffness_ratio(&model, &z0);
-    let method = match method {
-        "dop853" => Method::Dop853,
-        "radau" => Method::Radau,
-        "auto" if ratio > kernel::STIFF_RATIO => Method::Radau,
-        "auto" => Method::Dop853,
-        _ => return Err(to_py(py, GearError::parameter("method", f64::NAN, "\"auto\", \"dop853\" or \"radau\""))),
-    };
     let (result, interrupt) = py.detach(|| {
         let calls = Cell::new(0u32);
         let interrupt: RefCell<Option<PyErr>> = RefCell::new(None);
@@ -212,13 +239,70 @@ pub fn simulate<'py>(
                 }
             }
         };
-        let r = kernel::simulate(&model, z0, &sampling, method, &cancel);
+        let r = batch::run_case(&case, &cancel);
         (r, interrupt.into_inner())
     });
     if let Some(e) = interrupt {
         return Err(e);
     }
-    let rec = result.map_err(|e| solver_error(py, ode_message(&e.error), e.time()))?;
+    let outcome = result.map_err(|e| case_error(py, e))?;
+    outcome_dict(py, outcome)
+}
+
+/// The arguments of `simulate` for one case, as a tuple.
+#[derive(FromPyObject)]
+pub struct PyCase(
+    PyGear,
+    PyGear,
+    PySystem,
+    Option<PyCrack>,
+    f64,
+    u64,
+    usize,
+    f64,
+    Option<Vec<f64>>,
+    u64,
+    Option<Vec<f64>>,
+    String,
+);
+
+/// Runs many simulations on rayon (all of RAYON_NUM_THREADS or the cores, or `n_threads`)
+/// with the GIL released; Ctrl-C stops them. Each case is a tuple of `simulate`'s
+/// arguments; the result holds, in order, a dict per finished case or the exception
+/// (not raised) of a failed one.
+#[pyfunction]
+#[pyo3(signature = (cases, n_threads=None))]
+pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option<usize>) -> PyResult<Bound<'py, PyList>> {
+    let mut prepared = Vec::with_capacity(cases.len());
+    let mut invalid = Vec::with_capacity(cases.len());
+    for PyCase(pinion, wheel, system, crack, fs, first, count, rtol, atol, max_steps, z0, method) in &cases {
+        match case_of(pinion, wheel, system, crack.as_ref(), *fs, *first, *count, *rtol, atol.as_deref(), *max_steps, z0.as_deref(), method) {
+            Ok(c) => {
+                prepared.push(c);
+                invalid.push(None);
+            }
+            Err(e) => invalid.push(Some(e)),
+        }
+    }
+    let p = pool(n_threads)?;
+    let mut results = interruptible(py, &p, |cancel| Ok(batch::simulate_many(&prepared, cancel)))?.into_iter();
+    let out = PyList::empty(py);
+    for bad in invalid {
+        let item = match bad {
+            Some(e) => to_py(py, e).into_value(py).into_any().into_bound(py),
+            None => match results.next() {
+                Some(Ok(o)) => outcome_dict(py, o)?.into_any(),
+                Some(Err(e)) => case_error(py, e).into_value(py).into_any().into_bound(py),
+                None => return Err(PyRuntimeError::new_err("gearsim internal error: a batch lost a case")),
+            },
+        };
+        out.append(item)?;
+    }
+    Ok(out)
+}
+
+fn outcome_dict(py: Python<'_>, o: Outcome) -> PyResult<Bound<'_, PyDict>> {
+    let (rec, method) = (o.record, o.method);
     let n = rec.t.len();
     let d = PyDict::new(py);
     d.set_item("t", rec.t.into_pyarray(py))?;
@@ -228,13 +312,13 @@ pub fn simulate<'py>(
     d.set_item("friction_force", rec.friction_force.into_pyarray(py))?;
     d.set_item("mesh_stiffness", rec.mesh_stiffness.into_pyarray(py))?;
     d.set_item("mesh_deflection", rec.mesh_deflection.into_pyarray(py))?;
-    d.set_item("initial_state", z0.iter().copied().collect::<Vec<f64>>().into_pyarray(py))?;
-    d.set_item("mean_mesh_stiffness", model.mean_stiffness)?;
-    d.set_item("load_torque", model.load_torque)?;
-    d.set_item("mesh_damping_coefficient", model.c_mesh)?;
+    d.set_item("initial_state", o.initial_state.iter().copied().collect::<Vec<f64>>().into_pyarray(py))?;
+    d.set_item("mean_mesh_stiffness", o.mean_stiffness)?;
+    d.set_item("load_torque", o.load_torque)?;
+    d.set_item("mesh_damping_coefficient", o.mesh_damping_coefficient)?;
     d.set_item("contact_lost", rec.contact_lost)?;
     d.set_item("method", if method == Method::Radau { "radau" } else { "dop853" })?;
-    d.set_item("stiffness_ratio", ratio)?;
+    d.set_item("stiffness_ratio", o.stiffness_ratio)?;
     d.set_item("back_contact", rec.back_contact)?;
     let stats = PyDict::new(py);
     stats.set_item("rhs_evaluations", rec.stats.rhs_evaluations)?;

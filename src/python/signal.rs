@@ -188,7 +188,7 @@ pub fn istransform<'py>(py: Python<'py>, values: numpy::PyReadonlyArray2<'py, Co
 }
 
 /// A thread pool of `n` threads, or None for rayon's global pool (RAYON_NUM_THREADS or all cores).
-fn pool(n: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
+pub(super) fn pool(n: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
     match n {
         None => Ok(None),
         Some(k) => rayon::ThreadPoolBuilder::new()
@@ -209,7 +209,7 @@ fn run_in<T: Send>(pool: &Option<rayon::ThreadPool>, f: impl FnOnce() -> T + Sen
 /// Runs a transform on a worker thread with the GIL released, polling for Ctrl-C from the
 /// calling thread (a rayon worker cannot check Python signals; packaging spec 4.3). The
 /// wait returns as soon as the worker is done, so short transforms pay no polling delay.
-fn interruptible<T: Send>(
+pub(super) fn interruptible<T: Send>(
     py: Python<'_>,
     pool: &Option<rayon::ThreadPool>,
     work: impl FnOnce(&AtomicBool) -> crate::error::Result<T> + Send,
