@@ -20,6 +20,7 @@ from .crack import Crack, CrackGeometry
 from .batch import simulate_many
 from .dynamics import Response, load, simulate
 from .errors import GearsimError
+from .features import Features
 from .gears import Gear, GearPair
 from .signal import (
     Decomposition,
@@ -34,6 +35,7 @@ from .signal import (
 )
 from .system import PairStiffnessCurve, System
 from .timefrequency import MaxComponent, TimeFrequency, cwt, istransform, max_component, spwvd, stransform
+from .sweep import open_sweep, sweep
 from .stiffness import (
     Iso6336Stiffness,
     MeshStiffness,
@@ -62,6 +64,9 @@ __all__ = [
     "PairStiffnessCurve",
     "simulate",
     "simulate_many",
+    "sweep",
+    "open_sweep",
+    "Features",
     "Response",
     "load",
     "spectrum",

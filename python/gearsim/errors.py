@@ -16,7 +16,8 @@ module = -0.002 is out of range: a finite number > 0 (m)
 
 from __future__ import annotations
 
-__all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "ValidityWarning"]
+__all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "SweepError",
+           "ValidityWarning"]
 
 
 class GearsimError(Exception):
@@ -48,6 +49,21 @@ class SolverError(GearsimError, RuntimeError):
 class MemoryLimitError(GearsimError, ValueError):
     """A transform's output would exceed the memory limit; the message gives the size and how
     to reduce it (a narrower band, a larger hop, fewer frequency bins)."""
+
+
+class SweepError(GearsimError, ValueError):
+    """Some cases of a sweep could not be simulated (the kernel refused the geometry, the
+    integrator failed); the message names the first one. Every other case finished and, with
+    ``store=``, is stored. ``case`` is the first failed case's index and ``parameters`` its
+    parameters; ``failures`` lists ``(index, parameters, message)`` of every failed case;
+    ``result`` is the sweep's ``xarray.Dataset`` of the finished cases."""
+
+    def __init__(self, message: str, case: int, parameters: dict, failures: list, result: object) -> None:
+        super().__init__(message)
+        self.case = case
+        self.parameters = parameters
+        self.failures = failures
+        self.result = result
 
 
 class ValidityWarning(UserWarning):

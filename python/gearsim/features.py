@@ -1,0 +1,233 @@
+"""What a sweep keeps of each simulation: a measurement chain (transfer path, noise) applied
+to one signal, then condition indicators, band energies and spectrum lines of the result."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, fields
+from typing import Any, Literal
+
+import numpy as np
+
+from . import _validate as v
+from .dynamics import COORDINATES, Response
+from .errors import ParameterError, ParameterTypeError
+from .signal import Indicators, indicators, spectrum
+
+__all__ = ["Features", "transfer_path", "measure"]
+
+#: Every scalar condition indicator of :class:`gearsim.Indicators`.
+INDICATORS = tuple(f.name for f in fields(Indicators) if f.name != "revolutions")
+_MESH_SIGNALS = ("mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection", "dte")
+
+
+@dataclass(frozen=True)
+class Features:
+    """The features a sweep computes from each case, in the worker.
+
+    The chosen ``signal`` first goes through the case's measurement chain (see
+    :func:`measure`: a transfer-path resonance and additive noise, when the case sets
+    ``transfer_frequency`` or ``noise_level``), then:
+
+    Parameters
+    ----------
+    signal : str
+        A :meth:`gearsim.Response.signal` name, default ``"y_p_acc"`` (pinion acceleration
+        along the line of action, m/s^2), the usual accelerometer proxy.
+    indicators : sequence of str
+        Names of :class:`gearsim.Indicators` fields (default all of them but
+        ``revolutions``), computed for the gear ``gear`` turning at its shaft frequency; they
+        need at least one revolution of that gear in the record.
+    gear : {"pinion", "wheel"}
+        Whose revolutions the time-synchronous average uses.
+    sidebands : int
+        Sidebands of :func:`gearsim.indicators`.
+    bands : sequence of (lo, hi)
+        Frequency bands (Hz) whose mean-square content (signal unit^2) is kept as
+        ``band_energy``: one-sided power of the mean-removed record summed over the FFT bins
+        with lo <= f < hi (Parseval: all bands together give the variance).
+    lines : sequence of float
+        Frequencies (Hz) whose amplitude (Hann-windowed :func:`gearsim.spectrum`, nearest
+        bin) is kept as ``line_amplitude``.
+    mesh_harmonics : int
+        Amplitude at the first ``mesh_harmonics`` multiples of each case's mesh frequency,
+        kept as ``mesh_harmonic_amplitude`` (these lines move with the speed).
+    custom : callable, optional
+        ``custom(x, response) -> dict[str, float]`` on the measured signal ``x``; it must be a
+        module-level function for process-based workers (it is pickled).
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> r = gearsim.simulate(gearsim.System.paper(), duration=0.05)
+    >>> f = gearsim.Features(indicators=("rms", "kurtosis"), bands=[(0, 1500)], mesh_harmonics=2)
+    >>> out = f.compute(r)
+    >>> sorted(out)
+    ['band_energy', 'kurtosis', 'mesh_harmonic_amplitude', 'rms']
+    >>> bool(out["mesh_harmonic_amplitude"][0] > out["mesh_harmonic_amplitude"][1])
+    True
+    """
+
+    signal: str = "y_p_acc"
+    indicators: tuple[str, ...] = INDICATORS
+    gear: Literal["pinion", "wheel"] = "pinion"
+    sidebands: int = 1
+    bands: tuple[tuple[float, float], ...] = ()
+    lines: tuple[float, ...] = ()
+    mesh_harmonics: int = 0
+    custom: Callable[[np.ndarray, Response], Mapping[str, float]] | None = None
+
+    def __post_init__(self) -> None:
+        names = COORDINATES + tuple(f"{c}_{k}" for c in COORDINATES for k in ("vel", "acc")) + _MESH_SIGNALS
+        v.choice("signal", self.signal, names)
+        if isinstance(self.indicators, str) or not isinstance(self.indicators, Sequence):
+            raise ParameterTypeError(f"indicators must be a sequence of names, got {self.indicators!r}")
+        for name in self.indicators:
+            v.choice("indicators", name, INDICATORS)
+        object.__setattr__(self, "indicators", tuple(self.indicators))
+        v.choice("gear", self.gear, ("pinion", "wheel"))
+        v.integer("sidebands", self.sidebands, 1)
+        bands = []
+        for band in self.bands:
+            if not (isinstance(band, Sequence) and len(band) == 2):
+                raise ParameterTypeError(f"bands must hold (lo, hi) pairs (Hz), got {band!r}")
+            lo, hi = v.real("bands lo", band[0], "a frequency >= 0 (Hz)"), v.real("bands hi", band[1], "a frequency (Hz)")
+            if not 0 <= lo < hi:
+                raise ParameterError(f"bands = {band!r} is out of range: 0 <= lo < hi (Hz)")
+            bands.append((lo, hi))
+        object.__setattr__(self, "bands", tuple(bands))
+        object.__setattr__(self, "lines", tuple(v.positive("lines", f, "Hz") for f in self.lines))
+        v.integer("mesh_harmonics", self.mesh_harmonics, 0)
+        if self.custom is not None and not callable(self.custom):
+            raise ParameterTypeError(f"custom must be a callable or None, got {type(self.custom).__name__}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The specification as plain values (``custom`` by its qualified name)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["indicators"] = list(self.indicators)
+        out["bands"] = [list(b) for b in self.bands]
+        out["lines"] = list(self.lines)
+        c = self.custom
+        out["custom"] = None if c is None else f"{getattr(c, '__module__', '?')}.{getattr(c, '__qualname__', repr(c))}"
+        return out
+
+    def rotation_frequency(self, response: Response) -> float:
+        s = response.system
+        return s.pinion_rotation_frequency if self.gear == "pinion" else s.wheel_rotation_frequency
+
+    def check(self, system: Any, fs: float, samples: int) -> None:
+        """Raise :class:`~gearsim.errors.ParameterError` when a record of ``samples`` samples
+        at ``fs`` cannot give these features (a revolution for the indicators, lines below
+        fs/2)."""
+        if self.indicators:
+            f_rot = system.pinion_rotation_frequency if self.gear == "pinion" else system.wheel_rotation_frequency
+            if samples < fs / f_rot - 1e-9:
+                raise ParameterError(
+                    f"duration = {samples / fs} is out of range: the indicators need one {self.gear} revolution "
+                    f"(>= {1 / f_rot:.6g} s)"
+                )
+        for f in self.lines:
+            if f >= fs / 2:
+                raise ParameterError(f"lines = {f} is out of range: below fs/2 = {fs / 2} Hz")
+
+    def compute(self, response: Response, x: np.ndarray | None = None) -> dict[str, Any]:
+        """The features of ``response`` (of its measured signal ``x`` when given): a float per
+        indicator, arrays for ``band_energy``, ``line_amplitude`` and
+        ``mesh_harmonic_amplitude``, and the ``custom`` entries."""
+        if x is None:
+            x = np.asarray(response.signal(self.signal), dtype=float)
+        fs = response.fs
+        out: dict[str, Any] = {}
+        if self.indicators:
+            ci = indicators(x, fs, response.system.mesh_frequency, self.rotation_frequency(response), sidebands=self.sidebands)
+            out.update({name: float(getattr(ci, name)) for name in self.indicators})
+        if self.bands:
+            out["band_energy"] = band_energies(x, fs, self.bands)
+        if self.lines or self.mesh_harmonics:
+            sp = spectrum(x, fs)
+            if self.lines:
+                out["line_amplitude"] = np.array([sp.at(f) for f in self.lines])
+            if self.mesh_harmonics:
+                fm = response.system.mesh_frequency
+                out["mesh_harmonic_amplitude"] = np.array(
+                    [sp.at(k * fm) if k * fm < fs / 2 else math.nan for k in range(1, self.mesh_harmonics + 1)]
+                )
+        if self.custom is not None:
+            for name, value in self.custom(x, response).items():
+                out[name] = value if np.ndim(value) else float(value)
+        return out
+
+
+def band_energies(x: np.ndarray, fs: float, bands: Sequence[tuple[float, float]]) -> np.ndarray:
+    """Mean-square content (signal unit^2) of ``x`` in each band lo <= f < hi (Hz)."""
+    n = len(x)
+    spec = np.fft.rfft(x - x.mean())
+    power = np.abs(spec) ** 2 / n**2
+    power[1 : (n + 1) // 2] *= 2  # one-sided: the negative frequencies (not DC, not Nyquist)
+    f = np.fft.rfftfreq(n, 1 / fs)
+    return np.array([power[(f >= lo) & (f < hi)].sum() for lo, hi in bands])
+
+
+def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0.05) -> np.ndarray:
+    """A second-order resonance band-pass, the path from the mesh to an accelerometer:
+    H(s) = 2 zeta w s / (s^2 + 2 zeta w s + w^2), w = 2 pi ``frequency``, unit gain at the
+    resonance, discretised by the bilinear transform pre-warped at the resonance and run
+    causally from rest.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gearsim.features import transfer_path
+    >>> fs = 20000.0
+    >>> t = np.arange(20000) / fs
+    >>> gain = lambda f: np.std(transfer_path(np.sin(2 * np.pi * f * t), fs, 3000.0)[5000:]) * np.sqrt(2)
+    >>> round(gain(3000.0), 3), bool(gain(300.0) < 0.05)
+    (1.0, True)
+    """
+    fs = v.positive("fs", fs, "Hz")
+    frequency = v.positive("transfer_frequency", frequency, "Hz")
+    if frequency >= fs / 2:
+        raise ParameterError(f"transfer_frequency = {frequency} is out of range: below fs/2 = {fs / 2} Hz")
+    zeta = v.positive("transfer_damping", damping, "dimensionless")
+    w = 2 * math.pi * frequency
+    c = w / math.tan(w / (2 * fs))  # pre-warped bilinear constant: exact at the resonance
+    a0 = c * c + 2 * zeta * w * c + w * w
+    b0, b2 = 2 * zeta * w * c / a0, -2 * zeta * w * c / a0
+    a1, a2 = 2 * (w * w - c * c) / a0, (c * c - 2 * zeta * w * c + w * w) / a0
+    # Direct form II transposed; a Python loop is fine for the record lengths of a sweep.
+    y = np.empty(len(x))
+    s1 = s2 = 0.0
+    for k, xk in enumerate(np.asarray(x, dtype=float).tolist()):
+        yk = b0 * xk + s1
+        s1 = s2 - a1 * yk
+        s2 = b2 * xk - a2 * yk
+        y[k] = yk
+    return y
+
+
+def measure(x: np.ndarray, fs: float, *, transfer_frequency: float | None = None, transfer_damping: float = 0.05,
+            noise_level: float = 0.0, noise_seed: int = 0) -> np.ndarray:
+    """The measured signal: ``x`` through :func:`transfer_path` (when ``transfer_frequency``
+    is given, Hz), plus white Gaussian noise of standard deviation ``noise_level`` times the
+    RMS of the filtered signal, drawn from ``numpy.random.default_rng(noise_seed)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gearsim.features import measure
+    >>> x = np.sin(np.arange(1000) * 0.3)
+    >>> y = measure(x, 20000.0, noise_level=0.5, noise_seed=1)
+    >>> round(float(np.std(y - x)), 1), bool(np.array_equal(y, measure(x, 20000.0, noise_level=0.5, noise_seed=1)))
+    (0.4, True)
+    """
+    y = np.asarray(x, dtype=float)
+    if transfer_frequency is not None:
+        y = transfer_path(y, fs, transfer_frequency, transfer_damping)
+    level = v.real("noise_level", noise_level, "a finite number >= 0")
+    if level < 0:
+        raise ParameterError(f"noise_level = {level} is out of range: a finite number >= 0")
+    if level > 0:
+        rms = float(np.sqrt(np.mean(y**2)))
+        y = y + np.random.default_rng(v.integer("noise_seed", noise_seed, 0)).normal(0.0, level * rms, size=y.shape)
+    return y
