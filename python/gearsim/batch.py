@@ -16,9 +16,9 @@ __all__ = ["simulate_many"]
 _KEYWORDS = tuple(p for p in inspect.signature(simulate).parameters)
 
 
-def _with_case(e: BaseException, index: int) -> BaseException:
-    """The same error class with the case index in front of its message."""
-    msg = f"case {index}: {e}"
+def _with_case(e: BaseException, index: int, label: str = "") -> BaseException:
+    """The same error class with the case index (and ``label``) in front of its message."""
+    msg = f"case {index}{label}: {e}"
     if isinstance(e, SolverError):
         out: BaseException = SolverError(msg, e.time)
     elif isinstance(e, GearsimError):

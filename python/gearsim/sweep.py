@@ -327,7 +327,8 @@ def sweep(
         try:
             cases.append(_resolve(base_system, i, params, features, bool(keep_signals)))
         except (GearsimError, TypeError, ValueError) as e:
-            raise _with_case(e, i) from e
+            shown = ", ".join(f"{k}={x!r}" for k, x in params.items())
+            raise _with_case(e, i, f" ({shown})" if shown else "") from e
     if keep_signals:
         shapes = {(c.value("duration"), c.value("fs"), c.value("transient")) for c in cases}
         if len(shapes) > 1:

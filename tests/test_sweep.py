@@ -1,0 +1,245 @@
+"""gearsim.sweep: local, map-like and Dask runs agree exactly; the store resumes; bad grids."""
+
+import json
+import os
+import shutil
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+import xarray as xr
+from distributed import Client, LocalCluster
+
+import gearsim
+from gearsim.errors import ParameterError, ParameterTypeError, SweepError
+from gearsim.features import band_energies, measure
+
+BASE = gearsim.System.paper()
+FEATURES = gearsim.Features(indicators=("rms", "kurtosis", "fm4"), bands=[(0.0, 1500.0), (1500.0, 10001.0)],
+                            lines=[1000.0], mesh_harmonics=2)
+# 8 cases: two loads x healthy/cracked x two friction values, a transfer path and noise
+GRID = {"motor_torque": [10.0, 20.0], "crack_depth": [0.0, 1.5e-3], "friction_coefficient": [0.0, 0.05],
+        "duration": 0.03, "transfer_frequency": 4000.0, "noise_level": 0.05}
+
+
+def run(**kw):
+    return gearsim.sweep(BASE, GRID, features=FEATURES, **{"batch_size": 3, **kw})
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return run()
+
+
+def test_the_result_holds_every_case_with_its_parameters(reference):
+    ds = reference
+    assert ds.sizes == {"case": 8, "band": 2, "line": 1, "harmonic": 2}
+    assert ds.case.values.tolist() == list(range(8))
+    assert ds.motor_torque.values.tolist() == [10.0] * 4 + [20.0] * 4
+    assert ds.cracked.values.tolist() == [False, False, True, True] * 2
+    assert len(set(ds.case_key.values.tolist())) == 8
+    # the features are those of the measured signal of a plain simulate() of the case
+    r = gearsim.simulate(BASE.replace(motor_torque=20.0, friction_coefficient=0.05), duration=0.03,
+                         crack=gearsim.Crack(1.5e-3))
+    i = 7
+    x = measure(r.y_p_acc, r.fs, transfer_frequency=4000.0, noise_level=0.05, noise_seed=int(ds.case_key.values[i][:15], 16))
+    ci = gearsim.indicators(x, r.fs, BASE.mesh_frequency, BASE.pinion_rotation_frequency)
+    assert ds.rms.values[i] == ci.rms and ds.kurtosis.values[i] == ci.kurtosis and ds.fm4.values[i] == ci.fm4
+    assert np.array_equal(ds.band_energy.values[i], band_energies(x, r.fs, FEATURES.bands))
+    assert ds.line_amplitude.values[i, 0] == gearsim.spectrum(x, r.fs).at(1000.0)
+    assert ds.mesh_harmonic_amplitude.values[i, 1] == gearsim.spectrum(x, r.fs).at(2000.0)
+    # Parseval: the two bands cover 0..fs/2, so together they give the variance
+    assert np.isclose(ds.band_energy.values[i].sum(), np.var(x), rtol=1e-12)
+
+
+def test_serial_threads_and_rayon_agree_exactly(reference):
+    xr.testing.assert_identical(run(map=map), reference)  # serial, one thread per batch
+    with ThreadPoolExecutor(2) as ex:
+        xr.testing.assert_identical(run(map=ex.map), reference)
+    xr.testing.assert_identical(run(n_threads=1, batch_size=16), reference)
+
+
+# The scheduler serves HTTP (health, metrics) even without the dashboard, by default on 8787:
+# a random port keeps two clusters in one process from warning about the port.
+@pytest.fixture(scope="module")
+def thread_client():
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
+        yield client
+
+
+def test_dask_threads_agree_exactly(reference, thread_client):
+    xr.testing.assert_identical(run(client=thread_client), reference)
+
+
+def test_dask_processes_agree_exactly(reference, tmp_path):
+    # worker processes: the batch function, the cases and the features are pickled
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
+        xr.testing.assert_identical(run(client=client, store=tmp_path / "s"), reference)
+
+
+def interrupting_map(after: int):
+    """A map-like callable that delivers `after` batches, then Ctrl-C."""
+
+    def m(func, jobs):
+        for i, job in enumerate(jobs):
+            if i == after:
+                raise KeyboardInterrupt
+            yield func(job)
+
+    return m
+
+
+def counting_map(ran: list):
+    def m(func, jobs):
+        for job in jobs:
+            ran.extend(c.index for c in job.cases)
+            yield func(job)
+
+    return m
+
+
+def test_an_interrupted_sweep_resumes_with_only_the_missing_cases(reference, tmp_path):
+    store = tmp_path / "sweep.zarr"
+    with pytest.raises(KeyboardInterrupt):
+        run(store=store, map=interrupting_map(2))
+    assert len(json.loads((store / "manifest.json").read_text())) == 6  # two batches of 3
+    ran: list[int] = []
+    ds = run(store=store, map=counting_map(ran))
+    assert ran == [6, 7]
+    xr.testing.assert_identical(ds, reference)
+    ran.clear()
+    xr.testing.assert_identical(run(store=store, map=counting_map(ran)), reference)
+    assert ran == []  # everything stored: nothing runs
+    xr.testing.assert_identical(run(store=store, client=None), reference)
+
+
+def test_a_dask_sweep_resumes_from_a_local_one(reference, tmp_path, thread_client):
+    store = tmp_path / "s"
+    with pytest.raises(KeyboardInterrupt):
+        run(store=store, map=interrupting_map(1))
+    xr.testing.assert_identical(run(store=store, client=thread_client), reference)
+
+
+def test_the_store_survives_a_killed_writer(reference, tmp_path):
+    store = tmp_path / "s"
+    run(store=store)
+    # a batch half-written by a killed process, and a manifest lost before its update
+    (store / ".tmp-deadbeef").mkdir()
+    (store / ".tmp-deadbeef" / "zarr.json").write_text("{")
+    (store / "manifest.json").unlink()
+    ran: list[int] = []
+    xr.testing.assert_identical(run(store=store, map=counting_map(ran)), reference)
+    assert ran == []
+    # a finished batch removed: only its cases run again
+    group = sorted(p for p in store.iterdir() if p.name.startswith("batch-"))[0]
+    keys = [c["key"] for c in json.loads(json.loads((group / "zarr.json").read_text())["attributes"]["cases"])]
+    shutil.rmtree(group)
+    ds = run(store=store, map=counting_map(ran))
+    assert sorted(ds.case_key.values[ran].tolist()) == sorted(keys)
+    xr.testing.assert_identical(ds, reference)
+    opened = gearsim.open_sweep(store)
+    assert sorted(opened.case_key.values.tolist()) == sorted(reference.case_key.values.tolist())
+
+
+def test_a_store_is_not_an_arbitrary_directory(tmp_path):
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(ParameterError, match="not a gearsim sweep store"):
+        run(store=tmp_path)
+
+
+def test_bad_grids_are_named_before_anything_runs(tmp_path):
+    store = tmp_path / "s"
+    with pytest.raises(ParameterError, match=r"case 0 \(.*\): 'frictoin' is not a sweep parameter"):
+        gearsim.sweep(BASE, {"frictoin": [0.1]}, store=store)
+    with pytest.raises(ParameterError, match="is empty"):
+        gearsim.sweep(BASE, {})
+    with pytest.raises(ParameterError, match="is empty"):
+        gearsim.sweep(BASE, [])
+    with pytest.raises(ParameterError, match=r"grid_or_cases\['motor_torque'\] = \[\] is empty"):
+        gearsim.sweep(BASE, {"motor_torque": []})
+    cases = [{"duration": 0.03}, {"duration": 0.03}, {"duration": 0.03, "friction_coefficient": -1.0}]
+    with pytest.raises(ParameterError,
+                       match=r"^case 2 \(duration=0.03, friction_coefficient=-1.0\): friction_coefficient = -1.0 is out"):
+        gearsim.sweep(BASE, cases, store=store)
+    with pytest.raises(ParameterError, match="case 0 .*the indicators need one pinion revolution"):
+        gearsim.sweep(BASE, {"duration": 0.01})
+    with pytest.raises(ParameterTypeError, match="case 0: motor_torque must be a number"):
+        gearsim.sweep(BASE, [{"motor_torque": [1.0]}])
+    with pytest.raises(ParameterError, match="client and map"):
+        gearsim.sweep(BASE, {"duration": 0.03}, client=object(), map=map)
+    assert not store.exists()  # nothing ran, nothing was created
+
+
+def test_a_failing_case_is_named_and_the_others_are_kept(tmp_path):
+    store = tmp_path / "s"
+    # case 1's crack runs through the tooth (only the kernel's geometry sees it); case 3's
+    # integrator runs out of steps
+    cases = [{"crack_depth": d, "duration": 0.03} for d in (0.0, 20e-3, 1e-3)] + [{"duration": 0.03, "max_steps": 50}]
+    with pytest.raises(SweepError, match=r"^case 1 \(crack_depth=0.02, duration=0.03\) failed: ParameterError: crack "
+                                         r"depth = 0.02 is out of range.*2 of 4 cases failed") as info:
+        gearsim.sweep(BASE, cases, store=store, batch_size=2)
+    e = info.value
+    assert isinstance(e, ValueError) and e.case == 1 and e.parameters == cases[1]
+    assert [f[0] for f in e.failures] == [1, 3] and "SolverError: step limit" in e.failures[1][2]
+    assert e.result.case.values.tolist() == [0, 2]
+    assert len(json.loads((store / "manifest.json").read_text())) == 2
+    # fixed, the sweep runs only the two cases that failed
+    cases[1]["crack_depth"], cases[3]["max_steps"] = 2e-3, 10_000_000
+    ran: list[int] = []
+    ds = gearsim.sweep(BASE, cases, store=store, batch_size=2, map=counting_map(ran))
+    assert ran == [1, 3] and ds.cracked.values.tolist() == [False, True, True, False]
+    xr.testing.assert_identical(ds.sel(case=[0, 2]), e.result.assign_coords(max_steps=ds.max_steps.sel(case=[0, 2])))
+
+
+def test_kept_signals_are_the_measured_records():
+    ds = gearsim.sweep(BASE, {"noise_level": [0.0, 0.1], "duration": 0.03}, keep_signals=True,
+                       features=gearsim.Features(indicators=()))
+    r = gearsim.simulate(BASE, duration=0.03)
+    assert np.array_equal(ds.signal.values[0], r.y_p_acc) and np.array_equal(ds.time.values, r.t)
+    noise = ds.signal.values[1] - r.y_p_acc
+    assert 0.05 < np.std(noise) / np.sqrt(np.mean(r.y_p_acc**2)) < 0.15
+    again = gearsim.sweep(BASE, {"noise_level": [0.0, 0.1], "duration": 0.03}, keep_signals=True,
+                          features=gearsim.Features(indicators=()))
+    xr.testing.assert_identical(ds, again)  # the noise is drawn from a seed of the case
+    with pytest.raises(ParameterError, match="keep_signals needs one duration"):
+        gearsim.sweep(BASE, {"duration": [0.03, 0.04]}, keep_signals=True)
+
+
+def test_features_validate_their_arguments():
+    with pytest.raises(ParameterError, match="signal = 'y_q_acc' is not one of"):
+        gearsim.Features(signal="y_q_acc")
+    with pytest.raises(ParameterError, match="indicators = 'rmss' is not one of"):
+        gearsim.Features(indicators=("rmss",))
+    with pytest.raises(ParameterError, match=r"bands = \(5.0, 1.0\) is out of range"):
+        gearsim.Features(bands=[(5.0, 1.0)])
+    with pytest.raises(ParameterError, match="lines = 15000.0 is out of range: below fs/2"):
+        gearsim.sweep(BASE, {"duration": 0.03}, features=gearsim.Features(lines=[15000.0]))
+
+
+def custom_feature(x, response):
+    return {"abs_mean": float(np.mean(np.abs(x))), "peak_index": int(np.argmax(x))}
+
+
+def test_custom_features_travel_to_process_workers(tmp_path):
+    f = gearsim.Features(indicators=(), custom=custom_feature)
+    ds = gearsim.sweep(BASE, {"motor_torque": [10.0, 20.0], "duration": 0.03}, features=f, store=tmp_path / "s")
+    r = gearsim.simulate(BASE.replace(motor_torque=20.0), duration=0.03)
+    assert ds.abs_mean.values[1] == np.mean(np.abs(r.y_p_acc)) and ds.peak_index.values[1] == np.argmax(r.y_p_acc)
+    opened = gearsim.open_sweep(tmp_path / "s")
+    assert opened.abs_mean.values.tolist() == ds.abs_mean.values.tolist()
+    assert opened.motor_torque.values.tolist() == [10.0, 20.0]
+
+
+def test_missing_extras_say_what_to_install(monkeypatch, tmp_path):
+    with monkeypatch.context() as m:
+        m.setitem(sys.modules, "xarray", None)
+        with pytest.raises(ImportError, match=r'pip install "gearsim\[dask\]"'):
+            gearsim.sweep(BASE, {"duration": 0.03})
+    with monkeypatch.context() as m:
+        m.setitem(sys.modules, "zarr", None)
+        with pytest.raises(ImportError, match=r'zarr is missing\): pip install "gearsim\[dask\]"'):
+            gearsim.sweep(BASE, {"duration": 0.03}, store=tmp_path / "s")
+    assert not os.path.exists(tmp_path / "s")
