@@ -14,7 +14,7 @@ Examples
 
 from __future__ import annotations
 
-from . import errors, plot
+from . import datasets, errors, plot
 from ._core import __version__
 from .crack import Crack, CrackGeometry
 from .batch import simulate_many
@@ -48,6 +48,7 @@ from .stiffness import (
 __all__ = [
     "__version__",
     "errors",
+    "datasets",
     "plot",
     "GearsimError",
     "Gear",

@@ -5,6 +5,10 @@ Examples
 Regenerate the paper's figures that are implemented so far::
 
     gearsim paper --out results
+
+Run a parameter sweep described by a TOML file (see :mod:`gearsim.sweep_config`)::
+
+    gearsim sweep sweep.toml --store results/sweep.zarr
 """
 
 from __future__ import annotations
@@ -20,7 +24,12 @@ def main(argv: list[str] | None = None) -> int:
     paper = sub.add_parser("paper", help="reproduce the paper's figures and write summary.json")
     paper.add_argument("--out", type=Path, default=Path("results"), help="output directory (default: results)")
     paper.add_argument("--quick", action="store_true", help="coarser grids, finishes in seconds")
+    from .sweep_config import register as register_sweep
+
+    register_sweep(sub)  # gearsim sweep CONFIG.toml --store DIR [--scheduler ADDRESS]
     args = parser.parse_args(argv)
+    if getattr(args, "func", None) is not None:
+        return args.func(args)
     if args.command == "paper":
         from .paper import reproduce
 

@@ -1,0 +1,117 @@
+"""gearsim.datasets.crack_severity and the ``gearsim sweep`` command."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import gearsim
+from gearsim.cli import main
+from gearsim.errors import ParameterError
+
+SMALL = dict(depths=(0.0, 1e-3, 2e-3), pinion_rpm=(2400.0, 3000.0), duration=0.03,
+             features=gearsim.Features(indicators=("rms", "fm4")))
+
+
+@pytest.fixture(scope="module")
+def dataset():
+    return gearsim.datasets.crack_severity(7, seed=3, **SMALL)
+
+
+def test_crack_severity_schema_labels_and_ranges(dataset):
+    ds = dataset
+    assert ds.sizes["case"] == 7 and ds.signal.shape == (7, 600)
+    assert np.bincount(ds.severity.values).tolist() == [3, 2, 2]  # balanced classes
+    assert np.array_equal(ds.crack_depth.values, np.array([0.0, 1e-3, 2e-3])[ds.severity.values])
+    assert np.array_equal(ds.cracked.values, ds.severity.values > 0)
+    for name, (lo, hi) in {"motor_torque": (10, 30), "pinion_rpm": (2400, 3000), "friction_coefficient": (0, 0.08),
+                           "noise_level": (0, 0.3), "transfer_frequency": (2500, 6000),
+                           "transfer_damping": (0.02, 0.1)}.items():
+        values = ds[name].values
+        assert np.all((lo <= values) & (values <= hi)) and len(set(values.tolist())) == 7, name
+    assert {"rms", "fm4", "method", "contact_lost", "noise_seed"} <= set(ds.variables)
+    assert ds.attrs["seed"] == 3 and ds.attrs["depths"] == [0.0, 1e-3, 2e-3]
+    # a record is the measured signal of its case: transfer path and seeded noise
+    i = 4
+    r = gearsim.simulate(gearsim.System.paper(pinion_rpm=float(ds.pinion_rpm[i]), motor_torque=float(ds.motor_torque[i]),
+                                              friction_coefficient=float(ds.friction_coefficient[i])),
+                         duration=0.03, crack=gearsim.Crack(float(ds.crack_depth[i])) if ds.cracked[i] else None)
+    x = gearsim.features.measure(r.y_p_acc, r.fs, transfer_frequency=float(ds.transfer_frequency[i]),
+                                 transfer_damping=float(ds.transfer_damping[i]), noise_level=float(ds.noise_level[i]),
+                                 noise_seed=int(ds.noise_seed[i]))
+    assert np.array_equal(ds.signal.values[i], x)
+
+
+def test_crack_severity_is_reproducible_from_its_seed(dataset, tmp_path):
+    xr.testing.assert_identical(gearsim.datasets.crack_severity(7, seed=3, store=tmp_path / "s", batch_size=2, **SMALL),
+                                dataset)
+    other = gearsim.datasets.crack_severity(7, seed=4, **SMALL)
+    assert not np.array_equal(other.motor_torque.values, dataset.motor_torque.values)
+    with pytest.raises(ParameterError, match=r"motor_torque = \(30, 10\) is out of range"):
+        gearsim.datasets.crack_severity(2, motor_torque=(30, 10))
+
+
+CONFIG = """
+[system]
+motor_torque = 15.0
+
+[grid]
+crack_depth = [0.0, 1.0e-3]
+friction_coefficient = [0.0, 0.05]
+duration = 0.03
+
+[features]
+indicators = ["rms", "kurtosis"]
+bands = [[0.0, 2000.0]]
+
+[sweep]
+batch_size = 3
+"""
+
+
+def test_sweep_command_runs_and_resumes(tmp_path, capsys):
+    cfg = tmp_path / "sweep.toml"
+    cfg.write_text(CONFIG)
+    store = tmp_path / "out.zarr"
+    assert main(["sweep", str(cfg), "--store", str(store)]) == 0
+    out = capsys.readouterr().out
+    assert "4 cases in" in out and "(4 new)" in out
+    assert main(["sweep", str(cfg), "--store", str(store)]) == 0
+    assert "(0 new)" in capsys.readouterr().out
+    ds = gearsim.open_sweep(store)
+    expected = gearsim.sweep(gearsim.System.paper(motor_torque=15.0),
+                             {"crack_depth": [0.0, 1.0e-3], "friction_coefficient": [0.0, 0.05], "duration": 0.03},
+                             features=gearsim.Features(indicators=("rms", "kurtosis"), bands=[(0.0, 2000.0)]))
+    got = ds.sortby("case_key")
+    want = expected.sortby("case_key")
+    assert np.array_equal(got.rms.values, want.rms.values)
+    assert np.array_equal(got.band_energy.values, want.band_energy.values)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[grid]\nfrictoin = [0.1]\n", "grid: case 0 (frictoin=0.1): 'frictoin' is not a sweep parameter"),
+    ("[system]\nmotor_torqe = 1.0\n[grid]\nduration = 0.03\n", "system.motor_torqe: not a System field"),
+    ("[system]\nmotor_torque = -1.0\n[grid]\nduration = 0.03\n", "system: motor_torque = -1.0 is out of range"),
+    ("[grid]\nduration = 0.03\n[sweep]\nbatch = 3\n", "sweep.batch: unknown key"),
+    ("[grid]\nduration = 0.03\n[features]\nbandz = []\n", "features.bandz: not a Features field"),
+    ("[grid]\nduration = 0.03\n[output]\nx = 1\n", "output: unknown table"),
+    ("[system]\nmotor_torque = 1.0\n", "grid: give exactly one of [grid] and [[cases]]"),
+    ("[grid\n", "not valid TOML"),
+    ("[grid]\nduration = 0.03\n[sweep]\nbatch_size = 0\n", "sweep.batch_size: batch_size = 0 is out of range"),
+])
+def test_bad_config_is_one_line_naming_the_key_and_exit_2(tmp_path, capsys, text, message):
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text(text)
+    assert main(["sweep", str(cfg), "--store", str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"gearsim sweep: {cfg}: ") and message in err, err
+
+
+def test_sweep_command_through_the_console_script(tmp_path):
+    cfg = tmp_path / "sweep.toml"
+    cfg.write_text("[grid]\nfrictoin = 0.1\n")
+    out = subprocess.run([sys.executable, "-m", "gearsim", "sweep", str(cfg), "--store", str(tmp_path / "s")],
+                         capture_output=True, text=True)
+    assert out.returncode == 2 and "'frictoin' is not a sweep parameter" in out.stderr
