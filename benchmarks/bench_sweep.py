@@ -1,0 +1,95 @@
+"""Benchmark sweeps: simulate_many thread scaling, Dask overhead per case, cases per second.
+
+Cases: the paper system at loads 10-30 N m and speeds 1800-3000 rpm, healthy and cracked,
+``duration`` s each (default 0.1 s at 20 kHz, rtol 1e-8). Measured, best of ``--repeat``:
+
+* ``simulate_many`` on 1 and on 2 threads (target: at least 1.8x on 2 cores);
+* ``sweep`` locally (rayon, 2 threads) and on a Dask ``LocalCluster`` (2 workers x 1
+  thread, in-process, batch size 16), both computing every indicator of each record; the
+  Dask overhead is (Dask - local) / local (target: at most 5 %), also given per case;
+* cases per second of each.
+
+The targets are printed, never asserted. Timings on a shared machine are noisy: run it
+alone when the numbers matter.
+
+Usage
+-----
+::
+
+    python benchmarks/bench_sweep.py [--cases 64] [--duration 0.1] [--repeat 3] [--json PATH]
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+import gearsim
+
+
+def cases(n: int, duration: float) -> list[dict]:
+    out = []
+    for i in range(n):
+        torque = 10.0 + 20.0 * ((i * 7) % n) / n
+        rpm = 1800.0 + 1200.0 * ((i * 13) % n) / n
+        out.append({"motor_torque": torque, "pinion_rpm": rpm, "crack_depth": 1e-3 * (i % 2), "duration": duration})
+    return out
+
+
+def as_simulate(c: dict) -> dict:
+    s = gearsim.System.paper(pinion_rpm=c["pinion_rpm"], motor_torque=c["motor_torque"])
+    crack = gearsim.Crack(c["crack_depth"]) if c["crack_depth"] else None
+    return {"system": s, "duration": c["duration"], "crack": crack}
+
+
+def best(f, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", type=int, default=64)
+    ap.add_argument("--duration", type=float, default=0.1)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--json", help="write the numbers here")
+    a = ap.parse_args()
+    if gearsim._core.build_profile() == "debug":
+        print("warning: a debug build (debug assertions on); times are not representative", file=sys.stderr)
+    grid = cases(a.cases, a.duration)
+    sims = [as_simulate(c) for c in grid]
+    base = gearsim.System.paper()
+    print(f"{a.cases} cases of {a.duration} s; {os.cpu_count()} cores; best of {a.repeat}")
+    gearsim.simulate_many(sims[:2])  # warm up (thread pool, page faults)
+
+    t1 = best(lambda: gearsim.simulate_many(sims, n_threads=1), a.repeat)
+    t2 = best(lambda: gearsim.simulate_many(sims, n_threads=2), a.repeat)
+    print(f"simulate_many 1 thread : {t1:.3f} s  {a.cases / t1:7.1f} cases/s")
+    print(f"simulate_many 2 threads: {t2:.3f} s  {a.cases / t2:7.1f} cases/s  scaling {t1 / t2:.2f}x (target >= 1.8x)")
+
+    local = best(lambda: gearsim.sweep(base, grid, n_threads=2, progress=False), a.repeat)
+    print(f"sweep local (rayon, 2 threads, batch 16): {local:.3f} s  {a.cases / local:7.1f} cases/s")
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
+        gearsim.sweep(base, grid[:2], client=client, progress=False)  # warm up the workers
+        dask = best(lambda: gearsim.sweep(base, grid, client=client, batch_size=16, progress=False), a.repeat)
+    overhead = (dask - local) / local
+    print(f"sweep Dask (2 workers x 1 thread, batch 16): {dask:.3f} s  {a.cases / dask:7.1f} cases/s")
+    print(f"Dask overhead over the local sweep: {100 * overhead:+.1f} % (target <= 5 %), "
+          f"{1e3 * (dask - local) / a.cases:+.2f} ms per case; over bare simulate_many: {100 * (dask - t2) / t2:+.1f} %")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"cases": a.cases, "duration": a.duration, "simulate_many_1": t1, "simulate_many_2": t2,
+                       "scaling": t1 / t2, "sweep_local": local, "sweep_dask": dask, "dask_overhead": overhead}, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
