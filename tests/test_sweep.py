@@ -243,3 +243,55 @@ def test_missing_extras_say_what_to_install(monkeypatch, tmp_path):
         with pytest.raises(ImportError, match=r'zarr is missing\): pip install "gearsim\[dask\]"'):
             gearsim.sweep(BASE, {"duration": 0.03}, store=tmp_path / "s")
     assert not os.path.exists(tmp_path / "s")
+
+
+def test_ctrl_c_stops_a_local_sweep_and_keeps_its_finished_batches(tmp_path):
+    import _thread
+    import threading
+
+    store = tmp_path / "s"
+    grid = {"motor_torque": list(np.linspace(10.0, 30.0, 12)), "duration": 0.5}
+    f = gearsim.Features(indicators=("rms",))
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            gearsim.sweep(BASE, grid, features=f, store=store, batch_size=1, n_threads=2)
+    finally:
+        timer.cancel()
+    stored = len(json.loads((store / "manifest.json").read_text())) if (store / "manifest.json").exists() else 0
+    assert stored < 12  # stopped early: 12 cases take over a second on two threads
+    ran: list[int] = []
+    ds = gearsim.sweep(BASE, grid, features=f, store=store, batch_size=1, map=counting_map(ran))
+    assert len(ran) == 12 - stored
+    xr.testing.assert_identical(ds, gearsim.sweep(BASE, grid, features=f))
+
+
+def test_progress_counts_cases_and_needs_no_tqdm(monkeypatch, tmp_path):
+    import types
+
+    bars = []
+
+    class FakeBar:
+        def __init__(self, total, initial, **kw):
+            self.total, self.n, self.closed = total, initial, False
+            self.initial = initial
+            bars.append(self)
+
+        def update(self, n):
+            self.n += n
+
+        def close(self):
+            self.closed = True
+
+    grid = {"motor_torque": [10.0, 20.0, 30.0], "duration": 0.03}
+    f = gearsim.Features(indicators=("rms",))
+    with monkeypatch.context() as m:
+        m.setitem(sys.modules, "tqdm", types.SimpleNamespace(tqdm=FakeBar))
+        gearsim.sweep(BASE, {**grid, "motor_torque": [10.0]}, features=f, store=tmp_path / "s")
+        gearsim.sweep(BASE, grid, features=f, store=tmp_path / "s", batch_size=1)
+        gearsim.sweep(BASE, grid, features=f, progress=False)
+    assert [(b.total, b.initial, b.n, b.closed) for b in bars] == [(1, 0, 1, True), (3, 1, 3, True)]
+    with monkeypatch.context() as m:
+        m.setitem(sys.modules, "tqdm", None)  # not installed: silently no bar
+        assert gearsim.sweep(BASE, grid, features=f).sizes["case"] == 3

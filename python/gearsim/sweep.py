@@ -4,14 +4,14 @@ resumable Zarr directory, and returned as an ``xarray.Dataset`` along ``case``."
 
 from __future__ import annotations
 
-import builtins
 import hashlib
 import inspect
 import itertools
 import json
 import math
+import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 import numpy as np
@@ -215,6 +215,27 @@ def _on_dask(client: Any, jobs: list[_BatchJob], finished: Callable[[list[dict[s
         raise
 
 
+def _locally(jobs: list[_BatchJob], threads: int | None, finished: Callable[[list[dict[str, Any]]], None]) -> None:
+    """Batches on ``threads`` Python threads (default ``RAYON_NUM_THREADS`` or one per core),
+    each batch one simulate_many call on one Rust thread: the kernels release the GIL, and
+    the features of one batch are computed while the others simulate."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    env = os.environ.get("RAYON_NUM_THREADS", "")
+    k = threads or (int(env) if env.isdigit() and int(env) > 0 else os.cpu_count() or 1)
+    if k == 1 or len(jobs) <= 1:
+        for job in jobs:  # one batch: its cases run in parallel on rayon instead
+            finished(_run_batch(replace(job, n_threads=1 if k == 1 else threads)))
+        return
+    ex = ThreadPoolExecutor(max_workers=min(k, len(jobs)))
+    try:
+        for out in ex.map(_run_batch, [replace(job, n_threads=1) for job in jobs]):
+            finished(out)
+    finally:
+        # on Ctrl-C: drop the batches not started; the running ones finish (one batch each)
+        ex.shutdown(wait=True, cancel_futures=True)
+
+
 def _label(case: _Case) -> str:
     shown = ", ".join(f"{k}={x!r}" for k, x in case.parameters.items())
     return f"case {case.index} ({shown})" if shown else f"case {case.index}"
@@ -250,7 +271,9 @@ def sweep(
 
     Cases are validated first, then run in batches of ``batch_size``: each batch is one
     :func:`gearsim.simulate_many` call followed by :class:`Features` on each record, all in
-    the worker, so only features (and signals, if asked) travel back.
+    the worker, so only features (and signals, if asked) travel back. Locally the batches
+    run on threads (the Rust kernels release the GIL). Every result is bit for bit the same
+    whichever way the sweep runs.
 
     Parameters
     ----------
@@ -275,8 +298,10 @@ def sweep(
         Cases per task (Dask costs about a millisecond per task; a case of 0.1 s costs about
         10 ms).
     n_threads : int, optional
-        Threads per batch; default all cores locally (``RAYON_NUM_THREADS``), 1 with
-        ``client`` or ``map``, whose workers already run in parallel.
+        Locally: batches run at once, each on one thread (default ``RAYON_NUM_THREADS``, else
+        one per core; a single batch runs its cases on that many rayon threads instead).
+        With ``client`` or ``map``: rayon threads per batch, default 1, since the workers
+        already run in parallel.
     progress : bool
         Show a tqdm bar on a terminal when tqdm is installed.
 
@@ -320,8 +345,8 @@ def sweep(
     if map is not None and not callable(map):
         raise ParameterTypeError(f"map must be a map-like callable, got {type(map).__name__}")
     threads = None if n_threads is None else v.integer("n_threads", n_threads, 1)
-    if threads is None and (client is not None or map is not None):
-        threads = 1
+    if client is not None or map is not None:
+        threads = 1 if threads is None else threads
     cases = []
     for i, params in enumerate(_cases_of(grid_or_cases)):
         try:
@@ -355,9 +380,11 @@ def sweep(
     try:
         if client is not None:
             _on_dask(client, jobs, finished)
-        else:
-            for out in (map or builtins.map)(_run_batch, jobs):
+        elif map is not None:
+            for out in map(_run_batch, jobs):
                 finished(out)
+        else:
+            _locally(jobs, threads, finished)
     finally:
         bar.close()
     result = _assemble(xr, [c for c in cases if c.key in records], records, features, keep_signals, base_system)
