@@ -4,9 +4,10 @@ Cases: the paper system at loads 10-30 N m and speeds 1800-3000 rpm, healthy and
 ``duration`` s each (default 0.1 s at 20 kHz, rtol 1e-8). Measured, best of ``--repeat``:
 
 * ``simulate_many`` on 1 and on 2 threads (target: at least 1.8x on 2 cores);
-* ``sweep`` locally (rayon, 2 threads) and on a Dask ``LocalCluster`` (2 workers x 1
-  thread, in-process, batch size 16), both computing every indicator of each record; the
-  Dask overhead is (Dask - local) / local (target: at most 5 %), also given per case;
+* ``sweep`` locally (2 threads) and on a Dask ``LocalCluster`` (2 workers x 1 thread,
+  in-process, batch size 16), without features (the machinery alone: the Dask overhead
+  over ``simulate_many``, target at most 5 %) and with every indicator of each record;
+  also (Dask - local) / local and the difference per case;
 * cases per second of each.
 
 The targets are printed, never asserted. Timings on a shared machine are noisy: run it
@@ -72,22 +73,27 @@ def main() -> int:
     print(f"simulate_many 1 thread : {t1:.3f} s  {a.cases / t1:7.1f} cases/s")
     print(f"simulate_many 2 threads: {t2:.3f} s  {a.cases / t2:7.1f} cases/s  scaling {t1 / t2:.2f}x (target >= 1.8x)")
 
-    local = best(lambda: gearsim.sweep(base, grid, n_threads=2, progress=False), a.repeat)
-    print(f"sweep local (rayon, 2 threads, batch 16): {local:.3f} s  {a.cases / local:7.1f} cases/s")
     from distributed import Client, LocalCluster
 
+    bare = gearsim.Features(indicators=())  # no features: the sweep machinery alone
+    out = {}
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster, \
             Client(cluster) as client:
         gearsim.sweep(base, grid[:2], client=client, progress=False)  # warm up the workers
-        dask = best(lambda: gearsim.sweep(base, grid, client=client, batch_size=16, progress=False), a.repeat)
-    overhead = (dask - local) / local
-    print(f"sweep Dask (2 workers x 1 thread, batch 16): {dask:.3f} s  {a.cases / dask:7.1f} cases/s")
-    print(f"Dask overhead over the local sweep: {100 * overhead:+.1f} % (target <= 5 %), "
-          f"{1e3 * (dask - local) / a.cases:+.2f} ms per case; over bare simulate_many: {100 * (dask - t2) / t2:+.1f} %")
+        for label, f in (("no features", bare), ("all indicators", gearsim.Features())):
+            local = best(lambda: gearsim.sweep(base, grid, features=f, n_threads=2, progress=False), a.repeat)
+            dask = best(lambda: gearsim.sweep(base, grid, features=f, client=client, batch_size=16, progress=False),
+                        a.repeat)
+            out[label] = {"local": local, "dask": dask}
+            print(f"sweep, {label}: local (2 threads) {local:.3f} s {a.cases / local:6.1f} cases/s; "
+                  f"Dask (2 workers x 1 thread, batch 16) {dask:.3f} s {a.cases / dask:6.1f} cases/s")
+            print(f"  Dask over the local sweep {100 * (dask - local) / local:+.1f} % "
+                  f"({1e3 * (dask - local) / a.cases:+.2f} ms per case); over simulate_many on 2 threads "
+                  f"{100 * (dask - t2) / t2:+.1f} % (target <= 5 %)")
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"cases": a.cases, "duration": a.duration, "simulate_many_1": t1, "simulate_many_2": t2,
-                       "scaling": t1 / t2, "sweep_local": local, "sweep_dask": dask, "dask_overhead": overhead}, f, indent=2)
+                       "scaling": t1 / t2, "sweeps": out}, f, indent=2)
     return 0
 
 

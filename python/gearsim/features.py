@@ -160,7 +160,17 @@ class Features:
 
 
 def band_energies(x: np.ndarray, fs: float, bands: Sequence[tuple[float, float]]) -> np.ndarray:
-    """Mean-square content (signal unit^2) of ``x`` in each band lo <= f < hi (Hz)."""
+    """Mean-square content (signal unit^2) of ``x`` in each band lo <= f < hi (Hz).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gearsim.features import band_energies
+    >>> t = np.arange(2000) / 20000.0
+    >>> x = 2.0 * np.sin(2 * np.pi * 1000.0 * t) + np.sin(2 * np.pi * 3000.0 * t)
+    >>> band_energies(x, 20000.0, [(500.0, 1500.0), (2500.0, 3500.0)]).round(6).tolist()  # A^2 / 2
+    [2.0, 0.5]
+    """
     n = len(x)
     spec = np.fft.rfft(x - x.mean())
     power = np.abs(spec) ** 2 / n**2

@@ -305,6 +305,12 @@ def sweep(
     progress : bool
         Show a tqdm bar on a terminal when tqdm is installed.
 
+    Notes
+    -----
+    With ``multiprocessing``, pass the map of a ``multiprocessing.get_context("spawn")``
+    pool: a process forked after the Rust thread pool has started can deadlock. Dask's
+    worker processes are spawned.
+
     Returns
     -------
     xarray.Dataset
