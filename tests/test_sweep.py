@@ -250,7 +250,8 @@ def test_ctrl_c_stops_a_local_sweep_and_keeps_its_finished_batches(tmp_path):
     import threading
 
     store = tmp_path / "s"
-    grid = {"motor_torque": list(np.linspace(10.0, 30.0, 12)), "duration": 0.5}
+    # 16 cases of 2 s: about 0.1 s each, 0.8 s on two threads at the least
+    grid = {"motor_torque": list(np.linspace(10.0, 30.0, 16)), "duration": 2.0}
     f = gearsim.Features(indicators=("rms",))
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
@@ -260,10 +261,10 @@ def test_ctrl_c_stops_a_local_sweep_and_keeps_its_finished_batches(tmp_path):
     finally:
         timer.cancel()
     stored = len(json.loads((store / "manifest.json").read_text())) if (store / "manifest.json").exists() else 0
-    assert stored < 12  # stopped early: 12 cases take over a second on two threads
+    assert stored < 16  # stopped early
     ran: list[int] = []
     ds = gearsim.sweep(BASE, grid, features=f, store=store, batch_size=1, map=counting_map(ran))
-    assert len(ran) == 12 - stored
+    assert len(ran) == 16 - stored
     xr.testing.assert_identical(ds, gearsim.sweep(BASE, grid, features=f))
 
 
