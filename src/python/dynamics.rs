@@ -1,6 +1,7 @@
 //! Bindings of the dynamics kernel. The Python `System` dataclass has validated every field;
 //! here they are read by attribute, the simulation runs with the GIL released, and Ctrl-C
-//! is polled every few thousand steps.
+//! is polled every few thousand steps (a batch: polled by the calling thread, which cancels
+//! the rayon workers through an AtomicBool).
 use super::errors::to_py;
 use super::stiffness::{PyCrack, PyGear};
 use crate::dynamics::curve::StiffnessCurve;
