@@ -22,6 +22,7 @@ Usage
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -44,13 +45,10 @@ def as_simulate(c: dict) -> dict:
     return {"system": s, "duration": c["duration"], "crack": crack}
 
 
-def best(f, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t)
-    return min(times)
+def timed(f) -> float:
+    t = time.perf_counter()
+    f()
+    return time.perf_counter() - t
 
 
 def main() -> int:
@@ -65,31 +63,41 @@ def main() -> int:
     grid = cases(a.cases, a.duration)
     sims = [as_simulate(c) for c in grid]
     base = gearsim.System.paper()
-    print(f"{a.cases} cases of {a.duration} s; {os.cpu_count()} cores; best of {a.repeat}")
+    print(f"{a.cases} cases of {a.duration} s; {os.cpu_count()} cores; best of {a.repeat} interleaved repeats")
     gearsim.simulate_many(sims[:2])  # warm up (thread pool, page faults)
-
-    t1 = best(lambda: gearsim.simulate_many(sims, n_threads=1), a.repeat)
-    t2 = best(lambda: gearsim.simulate_many(sims, n_threads=2), a.repeat)
-    print(f"simulate_many 1 thread : {t1:.3f} s  {a.cases / t1:7.1f} cases/s")
-    print(f"simulate_many 2 threads: {t2:.3f} s  {a.cases / t2:7.1f} cases/s  scaling {t1 / t2:.2f}x (target >= 1.8x)")
 
     from distributed import Client, LocalCluster
 
     bare = gearsim.Features(indicators=())  # no features: the sweep machinery alone
-    out = {}
+    full = gearsim.Features()
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster, \
             Client(cluster) as client:
         gearsim.sweep(base, grid[:2], client=client, progress=False)  # warm up the workers
-        for label, f in (("no features", bare), ("all indicators", gearsim.Features())):
-            local = best(lambda: gearsim.sweep(base, grid, features=f, n_threads=2, progress=False), a.repeat)
-            dask = best(lambda: gearsim.sweep(base, grid, features=f, client=client, batch_size=16, progress=False),
-                        a.repeat)
-            out[label] = {"local": local, "dask": dask}
-            print(f"sweep, {label}: local (2 threads) {local:.3f} s {a.cases / local:6.1f} cases/s; "
-                  f"Dask (2 workers x 1 thread, batch 16) {dask:.3f} s {a.cases / dask:6.1f} cases/s")
-            print(f"  Dask over the local sweep {100 * (dask - local) / local:+.1f} % "
-                  f"({1e3 * (dask - local) / a.cases:+.2f} ms per case); over simulate_many on 2 threads "
-                  f"{100 * (dask - t2) / t2:+.1f} % (target <= 5 %)")
+        variants = {
+            "many_1": lambda: gearsim.simulate_many(sims, n_threads=1),
+            "many_2": lambda: gearsim.simulate_many(sims, n_threads=2),
+            "local_bare": lambda: gearsim.sweep(base, grid, features=bare, n_threads=2, progress=False),
+            "dask_bare": lambda: gearsim.sweep(base, grid, features=bare, client=client, progress=False),
+            "local_full": lambda: gearsim.sweep(base, grid, features=full, n_threads=2, progress=False),
+            "dask_full": lambda: gearsim.sweep(base, grid, features=full, client=client, progress=False),
+        }
+        # interleaved repeats, best of each: a load that drifts during the run hits all alike
+        times = {k: math.inf for k in variants}
+        for _ in range(a.repeat):
+            for k, f in variants.items():
+                times[k] = min(times[k], timed(f))
+    t1, t2 = times["many_1"], times["many_2"]
+    print(f"simulate_many 1 thread : {t1:.3f} s  {a.cases / t1:7.1f} cases/s")
+    print(f"simulate_many 2 threads: {t2:.3f} s  {a.cases / t2:7.1f} cases/s  scaling {t1 / t2:.2f}x (target >= 1.8x)")
+    out = {}
+    for label, key in (("no features", "bare"), ("all indicators", "full")):
+        local, dask = times[f"local_{key}"], times[f"dask_{key}"]
+        out[label] = {"local": local, "dask": dask}
+        print(f"sweep, {label}: local (2 threads) {local:.3f} s {a.cases / local:6.1f} cases/s; "
+              f"Dask (2 workers x 1 thread, batch 16) {dask:.3f} s {a.cases / dask:6.1f} cases/s")
+        print(f"  Dask over the local sweep {100 * (dask - local) / local:+.1f} % "
+              f"({1e3 * (dask - local) / a.cases:+.2f} ms per case); over simulate_many on 2 threads "
+              f"{100 * (dask - t2) / t2:+.1f} % (target <= 5 %)")
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"cases": a.cases, "duration": a.duration, "simulate_many_1": t1, "simulate_many_2": t2,
