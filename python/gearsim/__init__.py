@@ -14,11 +14,13 @@ Examples
 
 from __future__ import annotations
 
-from . import errors, plot, studies
+from . import datasets, errors, plot, studies
 from ._core import __version__
 from .crack import Crack, CrackGeometry
+from .batch import simulate_many
 from .dynamics import Response, load, simulate
 from .errors import GearsimError
+from .features import Features
 from .gears import Gear, GearPair
 from .signal import (
     Decomposition,
@@ -33,6 +35,7 @@ from .signal import (
 )
 from .system import PairStiffnessCurve, System
 from .timefrequency import MaxComponent, TimeFrequency, cwt, istransform, max_component, spwvd, stransform
+from .sweep import open_sweep, sweep
 from .stiffness import (
     Iso6336Stiffness,
     MeshStiffness,
@@ -45,6 +48,7 @@ from .stiffness import (
 __all__ = [
     "__version__",
     "errors",
+    "datasets",
     "plot",
     "studies",
     "GearsimError",
@@ -61,6 +65,10 @@ __all__ = [
     "System",
     "PairStiffnessCurve",
     "simulate",
+    "simulate_many",
+    "sweep",
+    "open_sweep",
+    "Features",
     "Response",
     "load",
     "spectrum",

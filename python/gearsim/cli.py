@@ -12,6 +12,10 @@ Simulate or compute the mesh stiffness of your own gears from a TOML file (forma
     gearsim simulate examples/cracked_pinion.toml --out run.npz
     gearsim stiffness examples/paper_pair.toml --out k.npz
 
+Run a parameter sweep described by a TOML file (see :mod:`gearsim.sweep_config`)::
+
+    gearsim sweep sweep.toml --store results/sweep.zarr
+
 Exit status: 0 on success, 2 on a bad command line or configuration (one-line message on
 stderr naming the key), 1 when a run fails.
 """
@@ -36,6 +40,9 @@ def _parser() -> argparse.ArgumentParser:
     stiffness = sub.add_parser("stiffness", help="mesh stiffness of the gear pair of a TOML config, write an .npz")
     stiffness.add_argument("config", type=Path, help="TOML file (see gearsim.config)")
     stiffness.add_argument("--out", type=Path, required=True, help="output .npz (numpy.load)")
+    from .sweep_config import register as register_sweep
+
+    register_sweep(sub)  # gearsim sweep CONFIG.toml --store DIR [--scheduler ADDRESS]
     return parser
 
 
@@ -76,6 +83,8 @@ def _stiffness(args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    if getattr(args, "func", None) is not None:
+        return int(args.func(args))  # gearsim sweep: its own error handling and exit status
     from .errors import ConfigError, GearsimError
 
     try:

@@ -17,6 +17,7 @@ module = -0.002 is out of range: a finite number > 0 (m)
 from __future__ import annotations
 
 __all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "ConfigError",
+           "SweepError",
            "ValidityWarning"]
 
 
@@ -55,6 +56,21 @@ class ConfigError(ParameterError):
     """A run configuration file (``gearsim simulate CONFIG.toml``) is missing, is not valid
     TOML, or has an unknown key, a value of the wrong type or out of range; the message is one
     line naming the file and the key."""
+
+
+class SweepError(GearsimError, ValueError):
+    """Some cases of a sweep could not be simulated (the kernel refused the geometry, the
+    integrator failed); the message names the first one. Every other case finished and, with
+    ``store=``, is stored. ``case`` is the first failed case's index and ``parameters`` its
+    parameters; ``failures`` lists ``(index, parameters, message)`` of every failed case;
+    ``result`` is the sweep's ``xarray.Dataset`` of the finished cases."""
+
+    def __init__(self, message: str, case: int, parameters: dict, failures: list, result: object) -> None:
+        super().__init__(message)
+        self.case = case
+        self.parameters = parameters
+        self.failures = failures
+        self.result = result
 
 
 class ValidityWarning(UserWarning):
