@@ -28,7 +28,8 @@ import numpy as np
 
 from . import _validate as v
 from .crack import Crack
-from .dynamics import Response, simulate
+from .batch import simulate_many
+from .dynamics import Response
 from .errors import ParameterError, ParameterTypeError
 from .signal import Indicators, indicators, spectrum
 from .system import System
@@ -153,18 +154,19 @@ def _run(parameter: str, unit: str, values: Sequence[float], cases: Callable[[fl
     if len(values) == 0:
         raise ParameterError(f"values is empty: give at least one {parameter} value")
     fr = system.pinion_speed / (2 * math.pi)
-    amplitudes, inds, lost, responses = [], [], [], []
-    for i, value in enumerate(values):
-        if progress is not None:
-            progress(f"{parameter} {i + 1}/{len(values)}: {_label(parameter, value)}")
-        r = simulate(system, duration=duration, transient=transient, output=output, **cases(value))  # type: ignore[arg-type]
+    if progress is not None:
+        progress(f"{parameter}: {len(values)} runs ({', '.join(_label(parameter, x) for x in values)})")
+    # one parallel call in the Rust core; bit for bit the records of one-by-one simulate()
+    runs = simulate_many([{"system": system, "duration": duration, "transient": transient, "output": output,
+                           **cases(value)} for value in values])
+    amplitudes, inds, lost = [], [], []
+    for r in runs:
         x = r.signal(signal)
         s = spectrum(x, r.fs, window="rectangular")
         amplitudes.append(s.amplitude)
         inds.append(indicators(x, r.fs, system.mesh_frequency, fr))
         lost.append(r.contact_lost)
-        if keep_responses:
-            responses.append(r)
+    responses = runs if keep_responses else []
     return Study(parameter=parameter, unit=unit, values=np.asarray(values, dtype=float), signal=signal,
                  frequency=s.frequency, amplitude=np.asarray(amplitudes), indicators=tuple(inds),
                  contact_lost=np.asarray(lost), mesh_frequency=system.mesh_frequency, rotation_frequency=fr,
@@ -195,7 +197,8 @@ def friction(values: Sequence[float] = FRICTION_VALUES, *, system: System | None
     keep_responses : bool
         Keep every :class:`~gearsim.Response` in ``Study.responses``.
     progress : callable, optional
-        Called with a one-line message before each run.
+        Called with a one-line message before the runs (they run in parallel, in one call of
+        :func:`gearsim.simulate_many`).
 
     Returns
     -------
