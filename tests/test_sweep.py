@@ -296,3 +296,15 @@ def test_progress_counts_cases_and_needs_no_tqdm(monkeypatch, tmp_path):
     with monkeypatch.context() as m:
         m.setitem(sys.modules, "tqdm", None)  # not installed: silently no bar
         assert gearsim.sweep(BASE, grid, features=f).sizes["case"] == 3
+
+
+def test_dask_progress_widget_in_jupyter(monkeypatch, reference, thread_client):
+    # in a Jupyter kernel a sweep on a client shows Dask's own progress widget over its tasks
+    import distributed
+    import distributed.utils
+
+    shown = []
+    monkeypatch.setattr(distributed.utils, "is_kernel", lambda: True)
+    monkeypatch.setattr(distributed, "progress", lambda futures, notebook: shown.append((len(futures), notebook)))
+    xr.testing.assert_identical(run(client=thread_client, progress=True), reference)
+    assert shown and shown[0][1] is True and shown[0][0] >= 1

@@ -203,10 +203,24 @@ def _progress(enabled: bool, total: int, initial: int) -> Any:
     return tqdm(total=total, initial=initial, unit="case", desc="gearsim sweep", disable=None)
 
 
-def _on_dask(client: Any, jobs: list[_BatchJob], finished: Callable[[list[dict[str, Any]]], None]) -> None:
+def _in_kernel() -> bool:
+    """Whether this runs in a Jupyter kernel (where Dask's progress bar is a widget)."""
+    try:
+        from distributed.utils import is_kernel
+    except ImportError:
+        return False
+    return bool(is_kernel())
+
+
+def _on_dask(client: Any, jobs: list[_BatchJob], finished: Callable[[list[dict[str, Any]]], None],
+             widget: bool = False) -> None:
     from distributed import as_completed
 
     futures = client.map(_run_batch, jobs, pure=False)
+    if widget:
+        from distributed import progress
+
+        progress(futures, notebook=True)  # Dask's widget: displayed, and returns at once
     try:
         for future in as_completed(futures):
             finished(future.result())
@@ -303,7 +317,9 @@ def sweep(
         With ``client`` or ``map``: rayon threads per batch, default 1, since the workers
         already run in parallel.
     progress : bool
-        Show a tqdm bar on a terminal when tqdm is installed.
+        Show progress: with a ``client`` in Jupyter, Dask's progress widget over the batch
+        tasks; otherwise a tqdm bar (on a terminal, when tqdm is installed) counting cases
+        as their batches are stored.
 
     Notes
     -----
@@ -373,7 +389,10 @@ def sweep(
     jobs = [_BatchJob(tuple(todo[i : i + batch_size]), features, bool(keep_signals), threads)
             for i in range(0, len(todo), batch_size)]
     failed: dict[str, str] = {}
-    bar = _progress(progress, len(cases), len(cases) - len(todo))
+    # With a client in Jupyter, Dask's own progress widget; elsewhere tqdm, counting cases as
+    # batches are stored (Dask's text bar would block the loop that stores them).
+    widget = bool(progress) and client is not None and _in_kernel()
+    bar = _progress(progress and not widget, len(cases), len(cases) - len(todo))
 
     def finished(batch: list[dict[str, Any]]) -> None:
         good = [r for r in batch if r["error"] is None]
@@ -385,7 +404,7 @@ def sweep(
 
     try:
         if client is not None:
-            _on_dask(client, jobs, finished)
+            _on_dask(client, jobs, finished, widget=widget)
         elif map is not None:
             for out in map(_run_batch, jobs):
                 finished(out)
