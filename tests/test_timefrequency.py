@@ -238,6 +238,54 @@ def test_cwt_bad_input():
         gearsim.cwt(np.zeros(20_000), 20_000.0, np.linspace(10, 10_000, 1000), memory_limit=1e8)
 
 
+def morse_profile(f0, f, beta, gamma):
+    """|psi^(s w0)| / 2 of the generalised Morse wavelet on row f for a tone at f0:
+    exp((beta / gamma) (ln q - q + 1)) with q = (f0 / f)^gamma (peak 1 at f = f0)."""
+    q = (f0 / f) ** gamma
+    return np.exp(beta / gamma * (np.log(q) - q + 1))
+
+
+@pytest.mark.parametrize("beta, gamma", [(20.0, 3.0), (5.0, 2.0), (60.0, 3.0), (8.0, 1.5)])
+def test_cwt_morse_amplitude_peak_and_profile(beta, gamma):
+    fs, n, f0, amp = 20_000.0, 4000, 1000.0, 1.3
+    x = amp * np.sin(2 * np.pi * f0 * np.arange(n) / fs)
+    freqs = np.linspace(700.0, 1400.0, 141)  # 5 Hz apart, f0 on the grid
+    w = gearsim.cwt(x, fs, freqs, wavelet="morse", beta=beta, gamma=gamma)
+    mag = np.abs(w.values[:, 1000:3000])
+    # peak frequency w_p = (beta / gamma)^(1 / gamma): the ridge sits on the tone's row
+    assert np.all(freqs[np.argmax(mag, axis=0)] == f0)
+    # L1: |W| = A on the tone's row, and the analytic profile across rows (edges excluded)
+    np.testing.assert_allclose(mag[freqs == f0], amp, rtol=1e-9)
+    profile = np.broadcast_to(amp * morse_profile(f0, freqs, beta, gamma)[:, None], mag.shape)
+    # measured: 6e-12 relative; atol for beta = 60, whose outer rows are 6e-8 of the peak and
+    # carry the FFT's absolute round-off (1.5e-14)
+    np.testing.assert_allclose(mag, profile, rtol=1e-8, atol=1e-12)
+    assert w.params["peak_omega"] == pytest.approx((beta / gamma) ** (1 / gamma), rel=1e-15)
+    # L2: |W| = A sqrt(s fs) / 2 with s = w_p / (2 pi f)
+    l2 = gearsim.cwt(x, fs, [f0], wavelet="morse", beta=beta, gamma=gamma, normalization="l2")
+    s = (beta / gamma) ** (1 / gamma) / (2 * np.pi * f0)
+    np.testing.assert_allclose(np.abs(l2.values[0, 1000:3000]), amp * np.sqrt(s * fs) / 2, rtol=1e-9)
+
+
+def test_cwt_morse_defaults_and_bad_input():
+    x = np.cos(2 * np.pi * 0.05 * np.arange(400))
+    w = gearsim.cwt(x, 1.0, [0.05], wavelet="morse")
+    assert (w.params["beta"], w.params["gamma"]) == (20.0, 3.0)
+    assert abs(np.abs(w.values[0, 200]) - 1.0) < 1e-9
+    with pytest.raises(ParameterError, match="beta = 0.0 is out of range: a finite number > 0"):
+        gearsim.cwt(x, 1.0, [0.05], wavelet="morse", beta=0.0)
+    with pytest.raises(ParameterError, match="gamma = -1.0 is out of range: a finite number > 0"):
+        gearsim.cwt(x, 1.0, [0.05], wavelet="morse", gamma=-1.0)
+    with pytest.raises(ParameterError, match="omega0 = 6.0 is a Morlet wavelet parameter"):
+        gearsim.cwt(x, 1.0, [0.05], wavelet="morse", omega0=6.0)
+    with pytest.raises(ParameterError, match="beta = 20.0 is a Morse wavelet parameter"):
+        gearsim.cwt(x, 1.0, [0.05], beta=20.0)
+    with pytest.raises(ParameterError, match="wavelet = 'mexh' is not one of 'morlet', 'morse'"):
+        gearsim.cwt(x, 1.0, [0.05], wavelet="mexh")
+    with pytest.raises(gearsim.errors.ParameterTypeError, match="gamma must be a real number"):
+        gearsim.cwt(x, 1.0, [0.05], wavelet="morse", gamma="3")
+
+
 def test_float32_output_halves_the_memory():
     x = RNG.normal(size=512)
     for transform in (lambda **k: gearsim.stransform(x, 1.0, **k), lambda **k: gearsim.cwt(x, 1.0, [0.05, 0.1, 0.2], **k)):

@@ -167,5 +167,6 @@ def cwt(
     memory_limit: float,
     n_threads: int | None = None,
     single: bool = False,
+    morse: tuple[float, float] | None = None,
 ) -> npt.NDArray[np.complex128] | npt.NDArray[np.complex64]: ...
 def istransform(values: npt.NDArray[np.complex128], n: int) -> npt.NDArray[np.float64]: ...

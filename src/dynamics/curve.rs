@@ -115,7 +115,10 @@ impl UniformPieces {
     #[inline(always)]
     fn eval(&self, s: f64) -> f64 {
         let u = (s - self.lo) * self.inv_width;
-        let i = (u as usize).min(self.monomial.len() - 1);
+        // u is in [0, pieces] (s is clamped to the curve): through i64, whose saturating
+        // conversion is about half the instructions of usize's, the same piece as `u as usize`
+        let last = self.monomial.len() as i64 - 1;
+        let i = (u as i64).clamp(0, last) as usize;
         // local variable in [-1, 1] on piece i
         let x = 2.0 * (u - i as f64) - 1.0;
         let c = &self.monomial[i];
@@ -161,23 +164,26 @@ impl StiffnessCurve {
         StiffnessCurve::Constant { value, lo, hi }
     }
 
+    /// k(s). The right-hand side inlines this: one copy of the polynomial evaluation, the
+    /// search over several stretches (a cracked pair only) kept out of line.
     #[inline(always)]
     pub fn eval(&self, s: f64) -> f64 {
         match self {
             StiffnessCurve::Constant { value, .. } => *value,
             StiffnessCurve::Pieces(p) => {
-                let last = &p[p.len() - 1];
-                let s = s.clamp(p[0].lo, last.hi);
-                if p.len() == 1 || s <= p[0].hi {
-                    return p[0].eval(s);
-                }
-                match p.iter().find(|q| s <= q.hi) {
-                    Some(q) => q.eval(s),
-                    None => last.eval(s),
-                }
+                let first = &p[0];
+                let s = s.clamp(first.lo, p[p.len() - 1].hi);
+                let q = if p.len() == 1 || s <= first.hi { first } else { stretch(p, s) };
+                q.eval(s)
             }
         }
     }
+}
+
+/// The stretch that holds s (s past the first one).
+#[inline(never)]
+fn stretch(p: &[UniformPieces], s: f64) -> &UniformPieces {
+    p.iter().find(|q| s <= q.hi).unwrap_or(&p[p.len() - 1])
 }
 
 /// Contact position where a stage-1 crack's limit line leaves the load point of the cracked

@@ -8,6 +8,7 @@
 
 use super::curve::StiffnessCurve;
 use super::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
+use crate::ode::Rhs;
 use crate::stiffness::crack::CrackedGear;
 use nalgebra::SVector;
 
@@ -146,10 +147,12 @@ impl GearModel {
         let mut stiffness = 0.0;
         for j in 0..mode.pairs {
             s[j] = self.position(travel, mode, j);
-            k[j] = match (&self.crack, mode.cracked[j]) {
-                (Some((_, _, curve)), true) => curve.eval(s[j]),
-                _ => self.healthy.eval(s[j]),
+            // pick the curve, then evaluate: one inlined copy of the evaluation
+            let curve = match (&self.crack, mode.cracked[j]) {
+                (Some((_, _, curve)), true) => curve,
+                _ => &self.healthy,
             };
+            k[j] = curve.eval(s[j]);
             stiffness += k[j];
         }
         if self.constant_mesh && mode.pairs > 0 {
@@ -186,28 +189,37 @@ impl GearModel {
         let gate = if in_contact || !p.contact_gated_damping { 1.0 } else { 0.0 };
         let force = stiffness * elastic + damping * du * gate;
         let mut out = MeshState { stiffness, damping, deflection: u, force, ..Default::default() };
-        let mu = p.friction_coefficient;
-        if mu > 0.0 && stiffness > 0.0 && mode.pairs > 0 {
-            let load = force.abs();
-            for j in 0..mode.pairs {
-                let share = match p.friction_split {
-                    FrictionSplit::Stiffness => load * k[j] / stiffness,
-                    FrictionSplit::Equal => load / mode.pairs as f64,
-                    FrictionSplit::Single => {
-                        if j == 0 {
-                            load
-                        } else {
-                            0.0
-                        }
-                    }
-                };
-                let f = -mu * share * mode.sign[j];
-                out.friction += f;
-                out.friction_moment_pinion += s[j] * f;
-                out.friction_moment_wheel -= (self.line_length - s[j]) * f;
-            }
+        if p.friction_coefficient > 0.0 && stiffness > 0.0 && mode.pairs > 0 {
+            self.friction(&mut out, mode, &k, &s);
         }
         out
+    }
+
+    /// Sliding friction of the pairs in contact (dynamics spec 4), into `out`. Out of line:
+    /// it is skipped when mu = 0 and would otherwise bloat every inlined right-hand side.
+    #[inline(never)]
+    fn friction(&self, out: &mut MeshState, mode: &Mode, k: &[f64; MAX_PAIRS], s: &[f64; MAX_PAIRS]) {
+        let p = &self.p;
+        let mu = p.friction_coefficient;
+        let load = out.force.abs();
+        let stiffness = out.stiffness;
+        for j in 0..mode.pairs {
+            let share = match p.friction_split {
+                FrictionSplit::Stiffness => load * k[j] / stiffness,
+                FrictionSplit::Equal => load / mode.pairs as f64,
+                FrictionSplit::Single => {
+                    if j == 0 {
+                        load
+                    } else {
+                        0.0
+                    }
+                }
+            };
+            let f = -mu * share * mode.sign[j];
+            out.friction += f;
+            out.friction_moment_pinion += s[j] * f;
+            out.friction_moment_wheel -= (self.line_length - s[j]) * f;
+        }
     }
 
     /// dz/dt, and the mesh state it used.
@@ -237,4 +249,65 @@ impl GearModel {
         d[15] = (-m.force - kb * z[7] - cb * z[15]) * inv[7];
         (d, m)
     }
+}
+
+/// The right-hand side of one smooth segment (its mode fixed), as the integrator calls it.
+///
+/// It runs out of line (inlined 17 times into the step loop it made the loop too big and a
+/// run 15 % slower), and on a CPU with AVX2 it runs a copy compiled for AVX2. That copy
+/// stores the 128-byte result with 32-byte writes, which the integrator's AVX2 build reads
+/// straight back as 32-byte loads; the baseline copy writes 16-byte halves, and a wide load
+/// that spans two narrower stores cannot be forwarded from the store buffer, a stall at
+/// every stage (about 5 % of a run). Same operations, no FMA: both copies give the same bits.
+pub struct SegmentRhs<'a> {
+    model: &'a GearModel,
+    mode: Mode,
+    /// rhs_avx2 or rhs_baseline, chosen once per segment (one call site in the step loop
+    /// instead of a branch between two).
+    rhs: RhsFn,
+}
+
+type RhsFn = unsafe fn(&GearModel, f64, &State, &Mode) -> State;
+
+impl GearModel {
+    pub fn segment_rhs(&self, mode: Mode) -> SegmentRhs<'_> {
+        #[cfg(target_arch = "x86_64")]
+        let rhs: RhsFn = if avx2_rhs() { rhs_avx2 } else { rhs_baseline };
+        #[cfg(not(target_arch = "x86_64"))]
+        let rhs: RhsFn = rhs_baseline;
+        SegmentRhs { model: self, mode, rhs }
+    }
+}
+
+impl Rhs<16> for SegmentRhs<'_> {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, z: &State) -> State {
+        // SAFETY: `rhs` is rhs_avx2 only when the CPU has AVX2 (segment_rhs, avx2_rhs).
+        unsafe { (self.rhs)(self.model, t, z, &self.mode) }
+    }
+}
+
+#[inline(never)]
+fn rhs_baseline(model: &GearModel, t: f64, z: &State, mode: &Mode) -> State {
+    model.rhs(t, z, mode).0
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+fn rhs_avx2(model: &GearModel, t: f64, z: &State, mode: &Mode) -> State {
+    model.rhs(t, z, mode).0
+}
+
+/// Whether the AVX2 copy of the right-hand side may run: the CPU has AVX2 and
+/// GEARSIM_BASELINE_SIMD is not set (the rule of the integrator's dispatch in simulate.rs,
+/// read once per process: the environment is too slow to consult per segment).
+fn avx2_rhs() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("GEARSIM_BASELINE_SIMD").is_none())
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }

@@ -389,7 +389,7 @@ fn run<S: SegmentSolver<16>>(
             let record = &mut rec;
             let end = solver
                 .integrate_segment(
-                    |tt, y| model.rhs(tt, y, &mode).0,
+                    model.segment_rhs(mode),
                     t,
                     z,
                     tb,

@@ -9,7 +9,7 @@
 
 use super::dop853_stages as stages;
 use super::dop853_tableau as tab;
-use super::{Dense, OdeError, Options, SegmentEnd, SegmentSolver, Stats, report_step};
+use super::{Dense, OdeError, Options, Rhs, SegmentEnd, SegmentSolver, Stats, report_step};
 use nalgebra::SVector;
 
 /// The dense-output polynomial of one accepted step.
@@ -67,6 +67,10 @@ impl<const N: usize> Dop853<N> {
         Dop853 { options, stats: Stats::default(), h: 0.0 }
     }
 
+    // inline(always) here and below: a helper left out of line is compiled for the baseline
+    // CPU even when the integrator runs in the AVX2 build (simulate.rs), and the error norm
+    // alone then took ~14 % of a run
+    #[inline(always)]
     fn scale(&self, y: &SVector<f64, N>, y_new: &SVector<f64, N>) -> SVector<f64, N> {
         let mut s = self.options.atol;
         for i in 0..N {
@@ -76,14 +80,14 @@ impl<const N: usize> Dop853<N> {
     }
 
     /// Hairer's initial step estimate (Solving ODEs I, II.4).
-    fn initial_step(&mut self, f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>, t0: f64, y0: &SVector<f64, N>, f0: &SVector<f64, N>, span: f64) -> f64 {
+    fn initial_step(&mut self, f: &mut impl Rhs<N>, t0: f64, y0: &SVector<f64, N>, f0: &SVector<f64, N>, span: f64) -> f64 {
         let sc = self.scale(y0, y0);
         let d0 = rms(&y0.component_div(&sc));
         let d1 = rms(&f0.component_div(&sc));
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let h0 = h0.min(span);
         let y1 = y0 + f0 * h0;
-        let f1 = f(t0 + h0, &y1);
+        let f1 = f.eval(t0 + h0, &y1);
         self.stats.rhs_evaluations += 1;
         let d2 = rms(&(f1 - f0).component_div(&sc)) / h0;
         let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
@@ -97,7 +101,7 @@ impl<const N: usize> Dop853<N> {
     #[inline(always)]
     fn rk_step(
         &mut self,
-        f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        f: &mut impl Rhs<N>,
         t: f64,
         y: &SVector<f64, N>,
         fy: &SVector<f64, N>,
@@ -111,6 +115,7 @@ impl<const N: usize> Dop853<N> {
 
     /// The embedded error estimate of DOP853 (Hairer's combination of the 5th- and 3rd-order
     /// estimators), as an RMS norm relative to `scale`.
+    #[inline(always)]
     fn error_norm(&self, k: &[SVector<f64, N>; tab::STAGES_EXTENDED], h: f64, scale: &SVector<f64, N>) -> f64 {
         let (e5, e3) = stages::errors(k);
         // one reciprocal per component instead of two divisions
@@ -124,9 +129,10 @@ impl<const N: usize> Dop853<N> {
     }
 
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn dense(
         &mut self,
-        f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        f: &mut impl Rhs<N>,
         t: f64,
         t_new: f64,
         y: &SVector<f64, N>,
@@ -168,7 +174,7 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
     #[inline(always)]
     fn integrate_segment(
         &mut self,
-        mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        mut f: impl Rhs<N>,
         t0: f64,
         y0: SVector<f64, N>,
         t1: f64,
@@ -181,7 +187,7 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
         debug_assert!(n_events <= 4);
         let mut t = t0;
         let mut y = y0;
-        let mut fy = f(t, &y);
+        let mut fy = f.eval(t, &y);
         self.stats.rhs_evaluations += 1;
         if !all_finite(&fy) {
             return Err(OdeError::NotFinite { t });
@@ -211,7 +217,7 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
                 }
                 let h_step = t_new - t;
                 let y_new = self.rk_step(&mut f, t, &y, &fy, h_step, &mut k);
-                let f_new = f(t_new, &y_new);
+                let f_new = f.eval(t_new, &y_new);
                 self.stats.rhs_evaluations += 1;
                 k[tab::STAGES] = f_new;
                 let err = self.error_norm(&k, h_step, &self.scale(&y, &y_new));
@@ -285,7 +291,7 @@ mod tests {
         let mut max_err: f64 = 0.0;
         let end = s
             .integrate_segment(
-                |_, y| SVector::<f64, 2>::new(y[1], -w * w * y[0]),
+                crate::ode::rhs(|_, y| SVector::<f64, 2>::new(y[1], -w * w * y[0])),
                 0.0,
                 SVector::<f64, 2>::new(1.0, 0.0),
                 1.0,
@@ -311,7 +317,7 @@ mod tests {
         let mut s = Dop853::<1>::new(opts(1e-10, 1e-12));
         let end = s
             .integrate_segment(
-                |_, _| SVector::<f64, 1>::new(1.0),
+                crate::ode::rhs(|_, _| SVector::<f64, 1>::new(1.0)),
                 0.0,
                 SVector::<f64, 1>::new(0.0),
                 1.0,
@@ -329,7 +335,7 @@ mod tests {
     #[test]
     fn nan_is_an_error() {
         let mut s = Dop853::<1>::new(opts(1e-8, 1e-10));
-        let r = s.integrate_segment(|t, _| SVector::<f64, 1>::new(if t > 0.5 { f64::NAN } else { 1.0 }), 0.0, SVector::<f64, 1>::new(0.0), 1.0, 0, |_, _, _| {}, |_, _| false, |_| {}, &|| false);
+        let r = s.integrate_segment(crate::ode::rhs(|t, _| SVector::<f64, 1>::new(if t > 0.5 { f64::NAN } else { 1.0 })), 0.0, SVector::<f64, 1>::new(0.0), 1.0, 0, |_, _, _| {}, |_, _| false, |_| {}, &|| false);
         assert!(matches!(r, Err(OdeError::NotFinite { .. })));
     }
 }

@@ -7,6 +7,26 @@ pub mod radau;
 
 use nalgebra::SVector;
 
+/// A right-hand side y' = f(t, y). Every closure `FnMut(t, &y) -> y'` is one; a type of its
+/// own can mark `eval` `#[inline(always)]`, so that it is compiled into the integrator's
+/// step loop (and into its AVX2 build, simulate.rs) rather than called 13 times a step.
+pub trait Rhs<const N: usize> {
+    fn eval(&mut self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+impl<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>> Rhs<N> for F {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        self(t, y)
+    }
+}
+
+/// A closure as a right-hand side: passing it through here gives it the signature that
+/// `impl Rhs<N>` alone cannot infer (`rhs(|t, y| ...)`).
+pub fn rhs<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>>(f: F) -> F {
+    f
+}
+
 /// A solver that integrates one smooth segment [t0, t1] at a time.
 pub trait SegmentSolver<const N: usize> {
     /// Integrates from y0 at t0 to t1 (or to the first sign change of an event function).
@@ -15,7 +35,7 @@ pub trait SegmentSolver<const N: usize> {
     #[allow(clippy::too_many_arguments)]
     fn integrate_segment(
         &mut self,
-        f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        f: impl Rhs<N>,
         t0: f64,
         y0: SVector<f64, N>,
         t1: f64,

@@ -6,7 +6,7 @@
 //!
 //! Same segment interface as DOP853: the caller stops the solver at every breakpoint.
 
-use super::{Dense, OdeError, Options, SegmentEnd, SegmentSolver, Stats, report_step};
+use super::{Dense, OdeError, Options, Rhs, SegmentEnd, SegmentSolver, Stats, report_step};
 use nalgebra::{Complex, SMatrix, SVector};
 
 const NEWTON_MAXITER: usize = 6;
@@ -174,13 +174,13 @@ impl<const N: usize> Radau<N> {
         Radau { options, stats: Stats::default(), k: constants(), h: 0.0, h_old: None, err_old: None }
     }
 
-    fn jacobian(&mut self, f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>, t: f64, y: &SVector<f64, N>, fy: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+    fn jacobian(&mut self, f: &mut impl Rhs<N>, t: f64, y: &SVector<f64, N>, fy: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let mut j = SMatrix::<f64, N, N>::zeros();
         for c in 0..N {
             let step = f64::EPSILON.sqrt() * y[c].abs().max(self.options.atol[c] / self.options.rtol.max(1e-300)).max(1e-300);
             let mut yp = *y;
             yp[c] += step;
-            let d = (f(t, &yp) - fy) / step;
+            let d = (f.eval(t, &yp) - fy) / step;
             j.set_column(c, &d);
         }
         self.stats.rhs_evaluations += N as u64;
@@ -200,7 +200,7 @@ impl<const N: usize> Radau<N> {
     #[allow(clippy::too_many_arguments)]
     fn collocation(
         &mut self,
-        f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        f: &mut impl Rhs<N>,
         t: f64,
         y: &SVector<f64, N>,
         h: f64,
@@ -221,7 +221,7 @@ impl<const N: usize> Radau<N> {
         for iter in 0..NEWTON_MAXITER {
             let mut fz = [SVector::<f64, N>::zeros(); 3];
             for i in 0..3 {
-                fz[i] = f(t + k.c[i] * h, &(y + z[i]));
+                fz[i] = f.eval(t + k.c[i] * h, &(y + z[i]));
             }
             self.stats.rhs_evaluations += 3;
             if !fz.iter().all(|v| v.iter().all(|x| x.is_finite())) {
@@ -282,7 +282,7 @@ impl<const N: usize> SegmentSolver<N> for Radau<N> {
 
     fn integrate_segment(
         &mut self,
-        mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        mut f: impl Rhs<N>,
         t0: f64,
         y0: SVector<f64, N>,
         t1: f64,
@@ -296,7 +296,7 @@ impl<const N: usize> SegmentSolver<N> for Radau<N> {
         let newton_tol = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
         let mut t = t0;
         let mut y = y0;
-        let mut fy = f(t, &y);
+        let mut fy = f.eval(t, &y);
         self.stats.rhs_evaluations += 1;
         // each segment has its own smooth right-hand side: a fresh Jacobian
         let mut jac = self.jacobian(&mut f, t, &y, &fy);
@@ -366,7 +366,7 @@ impl<const N: usize> SegmentSolver<N> for Radau<N> {
                 }
                 let mut err = norm(&err_vec, &scale);
                 if rejected && err > 1.0 {
-                    let fe = f(t, &(y + err_vec));
+                    let fe = f.eval(t, &(y + err_vec));
                     self.stats.rhs_evaluations += 1;
                     err_vec = factors.0.solve(&(fe + ze)).ok_or(OdeError::NotFinite { t })?;
                     err = norm(&err_vec, &scale);
@@ -400,7 +400,7 @@ impl<const N: usize> SegmentSolver<N> for Radau<N> {
             } else {
                 lu = None;
             }
-            let f_new = f(t_new, &y_new);
+            let f_new = f.eval(t_new, &y_new);
             self.stats.rhs_evaluations += 1;
             if recompute_jac {
                 jac = self.jacobian(&mut f, t_new, &y_new, &f_new);
@@ -443,7 +443,7 @@ mod tests {
         let mut s = Radau::<3>::new(Options { rtol: 1e-8, atol: SVector::<f64, 3>::repeat(1e-10), max_step: f64::INFINITY, max_steps: 1_000_000 });
         let end = s
             .integrate_segment(
-                |t, y| SVector::<f64, 3>::new(-1e6 * (y[0] - t.cos()) - t.sin(), y[2], -w * w * y[1]),
+                crate::ode::rhs(|t, y| SVector::<f64, 3>::new(-1e6 * (y[0] - t.cos()) - t.sin(), y[2], -w * w * y[1])),
                 0.0,
                 SVector::<f64, 3>::new(1.0, 1.0, 0.0),
                 0.1,

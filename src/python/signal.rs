@@ -309,7 +309,7 @@ struct Cwt {
     x: Vec<f64>,
     fs: f64,
     freqs: Vec<f64>,
-    omega0: f64,
+    wavelet: wavelet::Wavelet,
     norm: wavelet::Normalization,
     hop: usize,
     memory_limit: f64,
@@ -321,13 +321,14 @@ where
 {
     type Item = Complex<P::Real>;
     fn run(&self, cancel: &AtomicBool) -> crate::error::Result<Vec<Self::Item>> {
-        wavelet::cwt::<P>(&self.x, self.fs, &self.freqs, self.omega0, self.norm, self.hop, self.memory_limit, cancel)
+        wavelet::cwt::<P>(&self.x, self.fs, &self.freqs, self.wavelet, self.norm, self.hop, self.memory_limit, cancel)
     }
 }
 
-/// CWT rows at `freqs` (Hz), complex (rows, cols), complex128 or (single=True) complex64.
+/// CWT rows at `freqs` (Hz), complex (rows, cols), complex128 or (single=True) complex64;
+/// the Morlet wavelet with omega0, or the generalised Morse wavelet when morse = (beta, gamma).
 #[pyfunction]
-#[pyo3(signature = (x, fs, freqs, omega0, normalization, hop, memory_limit, n_threads=None, single=false))]
+#[pyo3(signature = (x, fs, freqs, omega0, normalization, hop, memory_limit, n_threads=None, single=false, morse=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn cwt<'py>(
     py: Python<'py>,
@@ -340,13 +341,18 @@ pub fn cwt<'py>(
     memory_limit: f64,
     n_threads: Option<usize>,
     single: bool,
+    morse: Option<(f64, f64)>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let wavelet = match morse {
+        Some((beta, gamma)) => wavelet::Wavelet::Morse { beta, gamma },
+        None => wavelet::Wavelet::Morlet { omega0 },
+    };
     let norm = match normalization {
         "l1" => wavelet::Normalization::L1,
         "l2" => wavelet::Normalization::L2,
         _ => return Err(to_py(py, crate::error::GearError::parameter("normalization", f64::NAN, "\"l1\" or \"l2\""))),
     };
-    let kernel = Cwt { x: x.as_array().to_vec(), fs, freqs: freqs.as_array().to_vec(), omega0, norm, hop, memory_limit };
+    let kernel = Cwt { x: x.as_array().to_vec(), fs, freqs: freqs.as_array().to_vec(), wavelet, norm, hop, memory_limit };
     let shape = (kernel.freqs.len(), kernel.x.len().div_ceil(hop.max(1)));
     in_precision(py, &pool(n_threads)?, shape, single, &kernel)
 }
