@@ -361,13 +361,13 @@ def test_module_wide_memory_limit():
     with pytest.raises(KeyError), tf.temporary_memory_limit(1e3):
         raise KeyError("restored on the way out")
     assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT
-    for bad, err, msg in ((0, ParameterError, r"memory_limit = 0\.0 is out of range: a finite number > 0 \(bytes\)"),
-                          (-5.0, ParameterError, r"memory_limit = -5\.0 is out of range"),
-                          (float("inf"), ParameterError, r"memory_limit = inf is out of range"),
-                          ("1GB", gearsim.errors.ParameterTypeError, "memory_limit must be a real number")):
-        with pytest.raises(err, match=msg):
+    for bad, err, msg in ((0, ParameterError, r"{} = 0\.0 is out of range: a finite number > 0 \(bytes\)"),
+                          (-5.0, ParameterError, r"{} = -5\.0 is out of range"),
+                          (float("inf"), ParameterError, r"{} = inf is out of range"),
+                          ("1GB", gearsim.errors.ParameterTypeError, "{} must be a real number")):
+        with pytest.raises(err, match="^" + msg.format("limit")):
             tf.set_memory_limit(bad)
-        with pytest.raises(err, match=msg):
+        with pytest.raises(err, match="^" + msg.format("memory_limit")):
             gearsim.stransform(x, 1.0, memory_limit=bad)
     assert tf.get_memory_limit() == tf.DEFAULT_MEMORY_LIMIT  # a refused value changes nothing
 

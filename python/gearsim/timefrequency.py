@@ -37,8 +37,8 @@ DEFAULT_MEMORY_LIMIT = 2 * 1024**3
 _memory_limit: float = float(DEFAULT_MEMORY_LIMIT)
 
 
-def _check_limit(limit: object) -> float:
-    return v.positive("memory_limit", limit, "bytes")
+def _check_limit(limit: object, name: str = "memory_limit") -> float:
+    return v.positive(name, limit, "bytes")
 
 
 def set_memory_limit(limit: float | None) -> float:
@@ -76,7 +76,7 @@ def set_memory_limit(limit: float | None) -> float:
     (True, True)
     """
     global _memory_limit
-    new = float(DEFAULT_MEMORY_LIMIT) if limit is None else _check_limit(limit)
+    new = float(DEFAULT_MEMORY_LIMIT) if limit is None else _check_limit(limit, "limit")
     previous, _memory_limit = _memory_limit, new
     return previous
 

@@ -61,6 +61,8 @@ pub struct UniformPieces {
     inv_width: f64,
     pub pieces: Vec<ChebyshevPiece>,
     monomial: Vec<[f64; DEGREE + 1]>,
+    /// monomial.len() - 1
+    last: i64,
 }
 
 /// Monomial coefficients of sum_k c_k T_k(x).
@@ -109,7 +111,8 @@ impl UniformPieces {
             })
             .collect();
         let monomial = pieces.iter().map(|q| chebyshev_to_monomial(&q.coefficients)).collect();
-        Ok(UniformPieces { lo, hi, inv_width: count as f64 / (hi - lo), pieces, monomial })
+        let last = count as i64 - 1;
+        Ok(UniformPieces { lo, hi, inv_width: count as f64 / (hi - lo), pieces, monomial, last })
     }
 
     #[inline(always)]
@@ -117,8 +120,7 @@ impl UniformPieces {
         let u = (s - self.lo) * self.inv_width;
         // u is in [0, pieces] (s is clamped to the curve): through i64, whose saturating
         // conversion is about half the instructions of usize's, the same piece as `u as usize`
-        let last = self.monomial.len() as i64 - 1;
-        let i = (u as i64).clamp(0, last) as usize;
+        let i = (u as i64).clamp(0, self.last) as usize;
         // local variable in [-1, 1] on piece i
         let x = 2.0 * (u - i as f64) - 1.0;
         let c = &self.monomial[i];
@@ -136,7 +138,7 @@ impl UniformPieces {
 pub enum StiffnessCurve {
     Constant { value: f64, lo: f64, hi: f64 },
     /// Smooth stretches, in order along the path.
-    Pieces(Vec<UniformPieces>),
+    Pieces(Stretches),
 }
 
 impl StiffnessCurve {
@@ -157,7 +159,9 @@ impl StiffnessCurve {
                 UniformPieces::fit(w[0], w[1], count, |s| Ok(model.components(s, cracked)?.total))
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(StiffnessCurve::Pieces(pieces))
+        let mut rest = pieces;
+        let first = rest.remove(0);
+        Ok(StiffnessCurve::Pieces(Stretches { lo, hi, first, rest }))
     }
 
     pub fn constant(value: f64, lo: f64, hi: f64) -> Self {
@@ -171,19 +175,36 @@ impl StiffnessCurve {
         match self {
             StiffnessCurve::Constant { value, .. } => *value,
             StiffnessCurve::Pieces(p) => {
-                let first = &p[0];
-                let s = s.clamp(first.lo, p[p.len() - 1].hi);
-                let q = if p.len() == 1 || s <= first.hi { first } else { stretch(p, s) };
+                let s = s.clamp(p.lo, p.hi);
+                let q = if p.rest.is_empty() || s <= p.first.hi { &p.first } else { stretch(&p.rest, s) };
                 q.eval(s)
             }
         }
     }
 }
 
-/// The stretch that holds s (s past the first one).
+/// The smooth stretches of a curve along the path. The first (a healthy curve's only one)
+/// and the clamp interval are held in place rather than behind a list, which saves the
+/// right-hand side two dependent loads per pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stretches {
+    lo: f64,
+    hi: f64,
+    first: UniformPieces,
+    rest: Vec<UniformPieces>,
+}
+
+impl Stretches {
+    /// The stretches in order along the path.
+    pub fn iter(&self) -> impl Iterator<Item = &UniformPieces> {
+        std::iter::once(&self.first).chain(self.rest.iter())
+    }
+}
+
+/// The stretch that holds s (s past the first one), or the last.
 #[inline(never)]
-fn stretch(p: &[UniformPieces], s: f64) -> &UniformPieces {
-    p.iter().find(|q| s <= q.hi).unwrap_or(&p[p.len() - 1])
+fn stretch(rest: &[UniformPieces], s: f64) -> &UniformPieces {
+    rest.iter().find(|q| s <= q.hi).unwrap_or(&rest[rest.len() - 1])
 }
 
 /// Contact position where a stage-1 crack's limit line leaves the load point of the cracked
@@ -247,6 +268,7 @@ mod tests {
             assert!(worst < 1e-11, "cracked={cracked}: {worst:e}");
             // the monomial form used in the right-hand side equals the Chebyshev form
             if let StiffnessCurve::Pieces(p) = &c {
+                let p: Vec<&UniformPieces> = p.iter().collect();
                 for x in &s {
                     let u = p.iter().find(|q| *x <= q.hi).unwrap_or(&p[p.len() - 1]);
                     let piece = u.pieces.iter().find(|q| *x <= q.hi + 1e-18).unwrap_or(&u.pieces[u.pieces.len() - 1]);
