@@ -253,8 +253,8 @@ impl GearModel {
 
 /// The right-hand side of one smooth segment (its mode fixed), as the integrator calls it.
 ///
-/// It runs out of line (inlined 17 times into the step loop it made the loop too big and a
-/// run 15 % slower), and on a CPU with AVX2 it runs a copy compiled for AVX2. That copy
+/// It runs out of line (inlined 17 times into the step loop it made the loop 90 KB and a
+/// run 13-16 % slower), and on a CPU with AVX2 it runs a copy compiled for AVX2. That copy
 /// stores the 128-byte result with 32-byte writes, which the integrator's AVX2 build reads
 /// straight back as 32-byte loads; the baseline copy writes 16-byte halves, and a wide load
 /// that spans two narrower stores cannot be forwarded from the store buffer, a stall at
@@ -302,12 +302,8 @@ fn rhs_avx2(model: &GearModel, t: f64, z: &State, mode: &Mode) -> State {
 /// Whether the AVX2 copy of the right-hand side may run: the CPU has AVX2 and
 /// GEARSIM_BASELINE_SIMD is not set (the rule of the integrator's dispatch in simulate.rs,
 /// read once per process: the environment is too slow to consult per segment).
+#[cfg(target_arch = "x86_64")]
 fn avx2_rhs() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("GEARSIM_BASELINE_SIMD").is_none())
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    false
+    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("GEARSIM_BASELINE_SIMD").is_none())
 }
