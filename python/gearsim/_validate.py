@@ -13,6 +13,8 @@ from .errors import ParameterError, ParameterTypeError
 
 def real(name: str, value: object, what: str = "a finite number") -> float:
     """A finite real scalar (bool rejected) as float; ``what`` describes the valid range."""
+    if type(value) is float and math.isfinite(value):  # the common case, without the ABC checks
+        return value
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterTypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
     v = float(value)
@@ -22,6 +24,8 @@ def real(name: str, value: object, what: str = "a finite number") -> float:
 
 
 def positive(name: str, value: object, unit: str) -> float:
+    if type(value) is float and 0.0 < value < math.inf:  # the common case, no message built
+        return value
     what = f"a finite number > 0 ({unit})"
     v = real(name, value, what)
     if not v > 0:

@@ -109,11 +109,11 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     if unknown:
         raise ParameterError(f"{unknown[0]!r} is not a sweep parameter; valid: {', '.join(PARAMETERS)}")
     changes = {k: x for k, x in params.items() if k in _SYSTEM}
-    system = base.replace(**changes) if changes else base
     if "pinion_rpm" in params:
         if "pinion_speed" in params:
             raise ParameterError("pinion_rpm and pinion_speed are both given: give one")
-        system = system.replace(pinion_speed=v.positive("pinion_rpm", params["pinion_rpm"], "rev/min") * math.pi / 30)
+        changes["pinion_speed"] = v.positive("pinion_rpm", params["pinion_rpm"], "rev/min") * math.pi / 30
+    system = base.replace(**changes) if changes else base  # one validation per case
     crack = None
     depth = params.get("crack_depth", 0.0)
     if v.real("crack_depth", depth, "a crack length >= 0 (m)") != 0:
