@@ -250,6 +250,13 @@ def _locally(jobs: list[_BatchJob], threads: int | None, finished: Callable[[lis
         ex.shutdown(wait=True, cancel_futures=True)
 
 
+def _cost(case: _Case) -> float:
+    """Relative cost of a case: the mesh periods it integrates (steps scale with them)."""
+    sim = case.simulate
+    span = sim.get("duration", _SIM_DEFAULTS["duration"]) + sim.get("transient", _SIM_DEFAULTS["transient"])
+    return float(span * sim["system"].mesh_frequency)
+
+
 def _label(case: _Case) -> str:
     shown = ", ".join(f"{k}={x!r}" for k, x in case.parameters.items())
     return f"case {case.index} ({shown})" if shown else f"case {case.index}"
@@ -386,6 +393,9 @@ def sweep(
     st = Store(store) if store is not None else None
     records = st.read(c.key for c in cases) if st is not None else {}
     todo = list({c.key: c for c in cases if c.key not in records}.values())  # identical cases run once
+    # Longest first: batches of similar cost, the cheapest last, so the workers finish together
+    # instead of one waiting on a late expensive batch. Results are assembled in case order.
+    todo.sort(key=_cost, reverse=True)
     jobs = [_BatchJob(tuple(todo[i : i + batch_size]), features, bool(keep_signals), threads)
             for i in range(0, len(todo), batch_size)]
     failed: dict[str, str] = {}
