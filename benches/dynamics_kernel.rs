@@ -1,7 +1,7 @@
 //! Times the pure-Rust dynamics kernel (no Python): 1 simulated second of the paper system.
 //! `cargo bench --bench dynamics_kernel`. The Python-level comparison with the peers is
 //! benchmarks/bench_dynamics.py.
-use _core::dynamics::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
+use _core::dynamics::params::DynamicsParams;
 use _core::dynamics::simulate::{self, Method, STATE_SCALE, Sampling, Tvms};
 use _core::stiffness::geometry::GearSpec;
 use _core::stiffness::tooth::RootModel;
@@ -9,31 +9,7 @@ use nalgebra::SVector;
 use std::time::Instant;
 
 fn main() {
-    let p = DynamicsParams {
-        pinion_mass: 0.3083,
-        wheel_mass: 0.4439,
-        pinion_inertia: 0.963e-4,
-        wheel_inertia: 1.998e-4,
-        motor_inertia: 0.0043,
-        load_inertia: 0.0045,
-        bearing_stiffness: 6.56e8,
-        bearing_damping: 1.8e3,
-        motor_coupling_stiffness: 4.4e4,
-        load_coupling_stiffness: 4.4e4,
-        motor_coupling_damping: 5.0,
-        load_coupling_damping: 5.0,
-        motor_torque: 20.0,
-        pinion_speed: 80.0 * std::f64::consts::PI,
-        mesh_damping: MeshDamping::Proportional,
-        mesh_damping_ratio: 0.07,
-        friction_coefficient: 0.0,
-        friction_split: FrictionSplit::Stiffness,
-        backlash: 0.0,
-        contact_gated_damping: true,
-        deadzone: DeadZone::Full,
-        pitch_radius_lever: false,
-        load: Load::Balanced,
-    };
+    let p = DynamicsParams::paper();
     let g = |z| GearSpec::standard(z, 2e-3, 0.02, 0.01);
     let model = simulate::build_model(g(25), g(30), p, Tvms::PotentialEnergy(RootModel::Block), None).unwrap();
     let z0 = simulate::static_state(&model);

@@ -72,7 +72,7 @@ from .errors import ConfigError, GearsimError
 from .gears import Gear, GearPair
 from .system import System
 
-__all__ = ["RunConfig", "load_config"]
+__all__ = ["RunConfig", "load_config", "read_toml"]
 
 _SIMULATE = {"duration": float, "fs": float, "transient": float, "rtol": float, "atol": float,
              "output": ("points", "measured"), "method": ("auto", "dop853", "radau"), "max_steps": int}
@@ -167,6 +167,19 @@ def _gear(path: str, name: str, values: dict[str, Any], default: Gear) -> Gear:
     return _build(path, name, Gear, values)
 
 
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The tables of a TOML file; :class:`~gearsim.errors.ConfigError` (without the file name,
+    which callers put in front) when it is missing, unreadable or not TOML."""
+    try:
+        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError("config file not found") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ConfigError(f"cannot read the config file ({e})") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"not valid TOML ({e})") from None
+
+
 def load_config(path: str | Path) -> RunConfig:
     """Read and validate a TOML run configuration (format in the module docstring).
 
@@ -187,13 +200,9 @@ def load_config(path: str | Path) -> RunConfig:
     p = Path(path)
     where = str(p)
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ConfigError(f"{where}: config file not found") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{where}: cannot read the config file ({e})") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{where}: not valid TOML ({e})") from None
+        data = read_toml(p)
+    except ConfigError as e:
+        raise ConfigError(f"{where}: {e}") from None
     for name in data:
         if name not in _SECTIONS:
             raise ConfigError(f"{where}: unknown section [{name}]; valid sections: {', '.join(_SECTIONS)}")

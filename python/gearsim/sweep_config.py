@@ -62,12 +62,9 @@ def load_config(path: Path) -> dict[str, Any]:
     from .features import Features
     from .system import System
 
-    try:
-        config = tomllib.loads(Path(path).read_text())
-    except OSError as e:
-        raise ConfigError(f"cannot read it: {e.strerror}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"not valid TOML: {e}") from None
+    from .config import read_toml
+
+    config = read_toml(path)
     for key in config:
         if key not in _TABLES:
             raise ConfigError(f"{key}: unknown table; valid: {', '.join(_TABLES)}")

@@ -98,7 +98,6 @@ pub fn simulate_many(cases: &[Case], cancel: &AtomicBool) -> Vec<Result<Outcome,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::params::{DeadZone, FrictionSplit, Load, MeshDamping};
     use nalgebra::SVector;
 
     fn gear(teeth: u32) -> GearSpec {
@@ -106,31 +105,7 @@ mod tests {
     }
 
     fn case(torque: f64, friction: f64) -> Case {
-        let params = DynamicsParams {
-            pinion_mass: 0.3083,
-            wheel_mass: 0.4439,
-            pinion_inertia: 0.963e-4,
-            wheel_inertia: 1.998e-4,
-            motor_inertia: 0.0043,
-            load_inertia: 0.0045,
-            bearing_stiffness: 6.56e8,
-            bearing_damping: 1.8e3,
-            motor_coupling_stiffness: 4.4e4,
-            load_coupling_stiffness: 4.4e4,
-            motor_coupling_damping: 5.0,
-            load_coupling_damping: 5.0,
-            motor_torque: torque,
-            pinion_speed: 2400.0 * std::f64::consts::PI / 30.0,
-            mesh_damping: MeshDamping::Proportional,
-            mesh_damping_ratio: 0.07,
-            friction_coefficient: friction,
-            friction_split: FrictionSplit::Stiffness,
-            backlash: 0.0,
-            contact_gated_damping: true,
-            deadzone: DeadZone::Full,
-            pitch_radius_lever: false,
-            load: Load::Balanced,
-        };
+        let params = DynamicsParams { motor_torque: torque, friction_coefficient: friction, ..DynamicsParams::paper() };
         let rtol = 1e-8;
         Case {
             pinion: gear(25),

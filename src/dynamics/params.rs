@@ -71,3 +71,36 @@ pub struct DynamicsParams {
     pub pitch_radius_lever: bool,
     pub load: Load,
 }
+
+impl DynamicsParams {
+    /// The paper's Tables 1-2 as the dynamics spec corrects them, at 2400 rpm and 20 N m,
+    /// frictionless and without backlash: the defaults of Python's `System.paper()`
+    /// (the source of each value is documented there). For tests and benchmarks.
+    pub fn paper() -> Self {
+        DynamicsParams {
+            pinion_mass: 0.3083,
+            wheel_mass: 0.4439,
+            pinion_inertia: 0.963e-4,
+            wheel_inertia: 1.998e-4,
+            motor_inertia: 0.0043,
+            load_inertia: 0.0045,
+            bearing_stiffness: 6.56e8,
+            bearing_damping: 1.8e3,
+            motor_coupling_stiffness: 4.4e4,
+            load_coupling_stiffness: 4.4e4,
+            motor_coupling_damping: 5.0,
+            load_coupling_damping: 5.0,
+            motor_torque: 20.0,
+            pinion_speed: 2400.0 * std::f64::consts::PI / 30.0,
+            mesh_damping: MeshDamping::Proportional,
+            mesh_damping_ratio: 0.07,
+            friction_coefficient: 0.0,
+            friction_split: FrictionSplit::Stiffness,
+            backlash: 0.0,
+            contact_gated_damping: true,
+            deadzone: DeadZone::Full,
+            pitch_radius_lever: false,
+            load: Load::Balanced,
+        }
+    }
+}
