@@ -82,3 +82,14 @@ def test_missing_file_exit_status_2_from_the_console(tmp_path):
 def test_bad_command_line_exit_status_2():
     out = subprocess.run([sys.executable, "-m", "gearsim", "simulate"], capture_output=True, text=True)
     assert out.returncode == 2 and "config" in out.stderr
+
+
+def test_ctrl_c_exit_status_130(monkeypatch, capsys):
+    import gearsim.paper
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gearsim.paper, "reproduce", interrupted)
+    assert main(["paper", "--quick", "--out", "unused"]) == 130
+    assert capsys.readouterr().err == "gearsim: interrupted\n"

@@ -17,7 +17,7 @@ Run a parameter sweep described by a TOML file (see :mod:`gearsim.sweep_config`)
     gearsim sweep sweep.toml --store results/sweep.zarr
 
 Exit status: 0 on success, 2 on a bad command line or configuration (one-line message on
-stderr naming the key), 1 when a run fails.
+stderr naming the key), 1 when a run fails, 130 on Ctrl-C.
 """
 
 from __future__ import annotations
@@ -105,6 +105,9 @@ def main(argv: list[str] | None = None) -> int:
     except GearsimError as e:
         print(f"gearsim: {type(e).__name__}: {e}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:  # Ctrl-C stops the Rust kernels; no traceback for the user
+        print("gearsim: interrupted", file=sys.stderr)
+        return 130
     return 0
 
 
