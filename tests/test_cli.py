@@ -93,3 +93,27 @@ def test_ctrl_c_exit_status_130(monkeypatch, capsys):
     monkeypatch.setattr(gearsim.paper, "reproduce", interrupted)
     assert main(["paper", "--quick", "--out", "unused"]) == 130
     assert capsys.readouterr().err == "gearsim: interrupted\n"
+
+
+def test_stiffness_section_error_and_unwritable_out(tmp_path, capsys):
+    bad = tmp_path / "k.toml"
+    bad.write_text("[stiffness]\npoints_per_mesh = 0\n")
+    assert main(["stiffness", str(bad), "--out", str(tmp_path / "k.npz")]) == 2
+    assert "[stiffness] points_per_mesh = 0 is out of range" in capsys.readouterr().err
+    out = tmp_path / "missing" / "k.npz"
+    assert main(["stiffness", str(EXAMPLES / "paper_pair.toml"), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("gearsim: error: ") and "missing" in err and err.count("\n") == 1
+
+
+def test_ctrl_c_in_sweep_exit_status_130(monkeypatch, capsys, tmp_path):
+    import gearsim.sweep_config
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gearsim.sweep_config, "main_sweep", interrupted)
+    cfg = tmp_path / "s.toml"
+    cfg.write_text("[grid]\nduration = 0.01\n")
+    assert main(["sweep", str(cfg), "--store", str(tmp_path / "s")]) == 130
+    assert capsys.readouterr().err == "gearsim: interrupted\n"

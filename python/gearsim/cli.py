@@ -71,8 +71,13 @@ def _stiffness(args: argparse.Namespace) -> None:
     from .config import load_config
     from .stiffness import mesh_stiffness
 
+    from .errors import ConfigError, ParameterError, ParameterTypeError
+
     cfg = load_config(args.config)
-    k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
+    try:
+        k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
+    except (ParameterError, ParameterTypeError) as e:
+        raise ConfigError(f"{cfg.source}: [stiffness] {e}") from None
     d = k.to_dict()
     arrays: dict[str, Any] = {key: val for key, val in d.items() if isinstance(val, np.ndarray)}
     meta = {key: val for key, val in d.items() if not isinstance(val, np.ndarray)}
@@ -83,11 +88,11 @@ def _stiffness(args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    if getattr(args, "func", None) is not None:
-        return int(args.func(args))  # gearsim sweep: its own error handling and exit status
     from .errors import ConfigError, GearsimError
 
     try:
+        if getattr(args, "func", None) is not None:
+            return int(args.func(args))  # gearsim sweep: its own error handling and exit status
         if args.command == "paper":
             from .paper import reproduce
 
@@ -105,6 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     except GearsimError as e:
         print(f"gearsim: {type(e).__name__}: {e}", file=sys.stderr)
         return 1
+    except OSError as e:  # e.g. --out in a directory that does not exist
+        print(f"gearsim: error: {e.strerror or e}: {e.filename or ''}".rstrip(": "), file=sys.stderr)
+        return 2
     except KeyboardInterrupt:  # Ctrl-C stops the Rust kernels; no traceback for the user
         print("gearsim: interrupted", file=sys.stderr)
         return 130

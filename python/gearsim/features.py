@@ -3,6 +3,8 @@ to one signal, then condition indicators, band energies and spectrum lines of th
 
 from __future__ import annotations
 
+import hashlib
+
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, fields
@@ -103,13 +105,13 @@ class Features:
             raise ParameterTypeError(f"custom must be a callable or None, got {type(self.custom).__name__}")
 
     def to_dict(self) -> dict[str, Any]:
-        """The specification as plain values (``custom`` by its qualified name)."""
+        """The specification as plain values (``custom`` by its qualified name and a hash of its code)."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
         out["indicators"] = list(self.indicators)
         out["bands"] = [list(b) for b in self.bands]
         out["lines"] = list(self.lines)
         c = self.custom
-        out["custom"] = None if c is None else f"{getattr(c, '__module__', '?')}.{getattr(c, '__qualname__', repr(c))}"
+        out["custom"] = None if c is None else _fingerprint(c)
         return out
 
     def rotation_frequency(self, response: Response) -> float:
@@ -214,6 +216,34 @@ def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0
         s2 = b2 * xk - a2 * yk
         y[k] = yk
     return y
+
+
+def _fingerprint(f: Callable[..., Any]) -> str:
+    """The qualified name of a feature function and a hash of what it computes (its byte code,
+    constants and closure values), so a store never returns results of an edited function or
+    of another lambda with the same name."""
+    name = f"{getattr(f, '__module__', '?')}.{getattr(f, '__qualname__', repr(f))}"
+    code = getattr(f, "__code__", None)
+    if code is None:
+        return name
+    h = hashlib.sha256()
+
+    def add(co: Any) -> None:  # nested code objects by content: their repr holds an address
+        h.update(co.co_code)
+        h.update(repr(co.co_names).encode())
+        for const in co.co_consts:
+            if hasattr(const, "co_code"):
+                add(const)
+            else:
+                h.update(repr(const).encode())
+
+    add(code)
+    for cell in getattr(f, "__closure__", None) or ():
+        try:
+            h.update(repr(cell.cell_contents).encode())
+        except ValueError:  # an empty cell
+            pass
+    return f"{name}#{h.hexdigest()[:16]}"
 
 
 def measure(x: np.ndarray, fs: float, *, transfer_frequency: float | None = None, transfer_damping: float = 0.05,

@@ -36,6 +36,8 @@ if TYPE_CHECKING:
 
 #: A mesh-harmonic line counts as present when it stands this far above the spectral floor.
 LINE_OVER_FLOOR = 100.0
+#: A change counts as material (not round-off or a near tie) above this fraction.
+MATERIAL = 0.01
 #: Tolerance on a measured shock period against one pinion revolution (s): two samples at
 #: the transforms' coarsest hop (5 samples of 50 us).
 PERIOD_TOLERANCE = 0.0005
@@ -186,12 +188,13 @@ def backlash_healthy(run: _Run, study: Study) -> None:
         "and impact (Fig. 10).",
         {"b_m": study.values, "y_acc_harmonics_1_3_m_s2": h, "max_relative_change": change,
          "contact_lost": study.contact_lost},
-        reproduced=bool(change > 0.01),
-        note="Not reproduced by gearsim's corrected model: with the dead zone on the full mesh deflection "
-             "(dynamics spec 3) the teeth never separate at 20 N m and 2400 rpm (the dynamic deflection stays "
-             "above 1.4 um of 2.4 um mean, also at speeds up to 15000 rpm), so b only shifts the mean "
-             "deflection and the spectrum is unchanged. The paper's impacts need a separation the corrected "
-             "equations do not produce here."))
+        reproduced=bool(change > MATERIAL),
+        note=("Reproduced: the spectrum changes with b." if change > MATERIAL else
+              "Not reproduced by gearsim's corrected model: with the dead zone on the full mesh deflection "
+              "(dynamics spec 3) the teeth never separate at 20 N m and 2400 rpm (the dynamic deflection stays "
+              "above 1.4 um of 2.4 um mean, also at speeds up to 15000 rpm), so b only shifts the mean "
+              "deflection and the spectrum is unchanged. The paper's impacts need a separation the corrected "
+              "equations do not produce here.")))
 
 
 def cracked_response(run: _Run, r: Response, healthy: Response, growth: Study, index: int, system: System) -> None:
@@ -246,14 +249,16 @@ def backlash_cracked(run: _Run, study: Study) -> None:
     ax.set_title("Fig. 14: zoom of Fig. 13 around the mesh frequency")
     f14 = run.save(ax.figure, "fig14_backlash_zoom.png")
     sb = study.sidebands(3)
+    grows = _increasing(sb) and sb[-1] > (1 + MATERIAL) * sb[0]  # a rise, not round-off
     run.claims.append(Claim(
         "backlash_grows_sidebands", [f13, f14],
         "The sideband magnitude increases with backlash (Figs. 13-14).",
         {"b_m": study.values, "sidebands_m_s2": sb, "max_relative_change": float(np.max(np.abs(sb - sb[0]) / sb[0])),
          "contact_lost": study.contact_lost},
-        reproduced=bool(_increasing(sb)),
-        note="Not reproduced, for the reason of Fig. 10: without tooth separation b does not enter the dynamics, "
-             "and the sidebands are equal for every b (to the integration tolerance)."))
+        reproduced=bool(grows),
+        note=("Reproduced: the sidebands grow with b." if grows else
+              "Not reproduced, for the reason of Fig. 10: without tooth separation b does not enter the dynamics, "
+              "and the sidebands are equal for every b (to the integration tolerance).")))
 
 
 def time_frequency(run: _Run, tfrs: list[TimeFrequency], raw: TimeFrequency) -> None:
@@ -288,15 +293,20 @@ def time_frequency(run: _Run, tfrs: list[TimeFrequency], raw: TimeFrequency) -> 
         "The time-frequency maps show the spectrum's maximum peak at 2000 Hz and the resonance around it.",
         {"strongest_frequency_hz": peak_f, "time_mean_abs_st_at_harmonics_m_s2": harmonics},
         reproduced=bool(abs(peak_f - 2000.0) <= 50.0),
-        note="Time average of |S-transform| of the raw cracked signal (not the residual), 250-9000 Hz. Which "
-             "mesh harmonic is strongest depends on where the model's modes sit (dynamics spec 10.2: 5.4, 6.1-7.3 "
-             "kHz); with the paper's parameters as corrected, the harmonics near those modes dominate, not 2000 Hz."))
+        note="Time average of |S-transform| of the raw cracked signal (not the residual), 250-9000 Hz. "
+             + ("" if abs(peak_f - 2000.0) <= 50.0 else
+                "Not reproduced: which mesh harmonic is strongest depends on where the model's modes sit (dynamics "
+                "spec 10.2: 5.4, 6.1-7.3 kHz); with the paper's parameters as corrected, the harmonics near those "
+                "modes dominate, not 2000 Hz.")))
+    sharper = {k: bool(contrast[k] > (1 + MATERIAL) * contrast["cwt"]) for k in ("spwvd", "stransform")}
     run.claims.append(Claim(
         "spwvd_st_extract_more", [f18],
         "SPWVD and ST extract the shocks more sharply than the CWT (Fig. 18).",
         {"peak_over_median": contrast},
-        reproduced=bool(contrast["spwvd"] > contrast["cwt"] and contrast["stransform"] > contrast["cwt"]),
-        note="Contrast = mean height of the detected peaks over the median of the maximum-component curve."))
+        reproduced=bool(sharper["spwvd"] and sharper["stransform"]),
+        note=f"Contrast = mean height of the detected peaks over the median of the maximum-component curve; "
+             f"sharper means at least {100 * MATERIAL:g} % above the CWT's. Sharper than the CWT: "
+             + ", ".join(f"{k} {'yes' if ok else 'no'}" for k, ok in sharper.items()) + "."))
 
 
 def crack_growth(run: _Run, study: Study) -> None:

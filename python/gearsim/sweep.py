@@ -10,6 +10,7 @@ import itertools
 import json
 import math
 import os
+from pathlib import Path
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any
@@ -339,7 +340,7 @@ def sweep(
     xarray.Dataset
         Along ``case`` (the case index): one variable per feature (``band_energy`` along
         ``band``, ``line_amplitude`` along ``line``, ``mesh_harmonic_amplitude`` along
-        ``harmonic``), ``method``, ``contact_lost``, ``back_contact`` and, with
+        ``harmonic``), ``solver`` (the integrator that ran), ``contact_lost``, ``back_contact`` and, with
         ``keep_signals``, ``signal`` along ``time`` (s); every parameter set by a case, its
         ``case_key`` and the label ``cracked`` as coordinates.
 
@@ -448,9 +449,13 @@ def _assemble(xr: Any, cases: Sequence[_Case], records: Mapping[str, dict[str, A
     recs = [records[c.key] for c in cases]
     data: dict[str, Any] = {}
     axes = {"band_energy": "band", "line_amplitude": "line", "mesh_harmonic_amplitude": "harmonic"}
-    feature_names = list(recs[0]["features"]) if recs else []
+    # the union over the records: a shared store may hold sweeps with different features
+    feature_names: list[str] = []
+    for r in recs:
+        feature_names += [k for k in r["features"] if k not in feature_names]
     for name in feature_names:
-        values = np.array([r["features"][name] for r in recs], dtype=float)
+        shape = next(np.shape(r["features"][name]) for r in recs if name in r["features"])
+        values = np.array([r["features"].get(name, np.full(shape, np.nan)) for r in recs], dtype=float)
         data[name] = (("case",) if values.ndim == 1 else ("case", axes.get(name, f"{name}_index")), values)
     if features is not None:
         if features.bands and "band_energy" in data:
@@ -460,10 +465,11 @@ def _assemble(xr: Any, cases: Sequence[_Case], records: Mapping[str, dict[str, A
             coords["line"] = ("line", np.array(features.lines))
         if features.mesh_harmonics and "mesh_harmonic_amplitude" in data:
             coords["harmonic"] = ("harmonic", np.arange(1, features.mesh_harmonics + 1))
-    data["method"] = ("case", np.array([r["info"]["method"] for r in recs], dtype=str))
+    # "solver", not "method": a sweep may vary simulate()'s method, which is then a coordinate
+    data["solver"] = ("case", np.array([r["info"]["method"] for r in recs], dtype=str))
     for name in ("contact_lost", "back_contact"):
         data[name] = ("case", np.array([r["info"][name] for r in recs], dtype=bool))
-    if keep_signals and recs:
+    if keep_signals and recs and all(r["signal"] is not None for r in recs):
         data["signal"] = (("case", "time"), np.stack([r["signal"] for r in recs]))
         coords["time"] = ("time", np.asarray(recs[0]["time"]))
     attrs = {}
@@ -491,6 +497,8 @@ def open_sweep(store: str) -> Any:
     xr = _xarray()
     from ._store import Store
 
+    if not (Path(store) / "zarr.json").is_file():
+        raise ParameterError(f"store = {str(store)!r} is not a gearsim sweep store (no zarr.json there)")
     recs = Store(store).all_records()
     names: list[str] = []
     for r in recs:
@@ -502,6 +510,6 @@ def open_sweep(store: str) -> Any:
             return self.parameters.get(name, math.nan if name != "crack_depth" else 0.0)
 
     cases = [_Stored(i, r["parameters"], {}, {}, r["key"]) for i, r in enumerate(recs)]
-    keep = bool(recs) and recs[0]["signal"] is not None
+    keep = bool(recs) and all(r["signal"] is not None for r in recs)
     return _assemble(xr, cases, {r["key"]: r for r in recs}, None, keep, None)
 

@@ -74,11 +74,11 @@ def load_config(path: Path) -> dict[str, Any]:
     rpm = system.pop("pinion_rpm", None)
     try:
         base = System.paper(**system) if rpm is None else System.paper(pinion_rpm=rpm, **system)
+    except (GearsimError, ValueError) as e:  # before TypeError: ParameterTypeError is both
+        raise ConfigError(f"system: {e}") from None
     except TypeError as e:
         bad = str(e).rsplit(" ", 1)[-1].strip("'")
         raise ConfigError(f"system.{bad}: not a System field") from None
-    except (GearsimError, ValueError) as e:
-        raise ConfigError(f"system: {e}") from None
     if "grid" in config:
         cases: Any = _table(config, "grid")
     else:
@@ -95,11 +95,11 @@ def load_config(path: Path) -> dict[str, Any]:
         raise ConfigError("features.custom: a Python function, not available from a file")
     try:
         features = Features(**feats)
+    except (GearsimError, ValueError) as e:  # before TypeError: ParameterTypeError is both
+        raise ConfigError(f"features: {e}") from None
     except TypeError as e:
         bad = str(e).rsplit(" ", 1)[-1].strip("'")
         raise ConfigError(f"features.{bad}: not a Features field") from None
-    except (GearsimError, ValueError) as e:
-        raise ConfigError(f"features: {e}") from None
     options = _table(config, "sweep")
     for key, value in options.items():
         if key not in _SWEEP_KEYS:
@@ -135,8 +135,14 @@ def main_sweep(args: argparse.Namespace) -> int:
                 from distributed import Client
             except ImportError:
                 return fail('--scheduler needs dask.distributed: pip install "gearsim[dask]"')
-            client = Client(args.scheduler)
-        before = len(Store(args.store)) if (Path(args.store) / "zarr.json").exists() else 0
+            try:
+                client = Client(args.scheduler)
+            except (OSError, TimeoutError) as e:
+                return fail(f"--scheduler {args.scheduler}: cannot connect ({e})")
+        try:
+            before = len(Store(args.store)) if (Path(args.store) / "zarr.json").exists() else 0
+        except (GearsimError, OSError, ValueError) as e:
+            return fail(f"--store {args.store}: {e}")
         ds = sweep(store=str(args.store), client=client, **kwargs)
     except SweepError as e:
         print(f"gearsim sweep: {e}", file=sys.stderr)
