@@ -31,7 +31,7 @@ def test_crack_severity_schema_labels_and_ranges(dataset):
                            "transfer_damping": (0.02, 0.1)}.items():
         values = ds[name].values
         assert np.all((lo <= values) & (values <= hi)) and len(set(values.tolist())) == 7, name
-    assert {"rms", "fm4", "method", "contact_lost", "noise_seed"} <= set(ds.variables)
+    assert {"rms", "fm4", "solver", "contact_lost", "noise_seed"} <= set(ds.variables)
     assert ds.attrs["seed"] == 3 and ds.attrs["depths"] == [0.0, 1e-3, 2e-3]
     # a record is the measured signal of its case: transfer path and seeded noise
     i = 4
@@ -115,3 +115,10 @@ def test_sweep_command_through_the_console_script(tmp_path):
     out = subprocess.run([sys.executable, "-m", "gearsim", "sweep", str(cfg), "--store", str(tmp_path / "s")],
                          capture_output=True, text=True)
     assert out.returncode == 2 and "'frictoin' is not a sweep parameter" in out.stderr
+
+
+def test_a_fixed_condition_and_a_bad_range():
+    d = gearsim.datasets.crack_severity(4, motor_torque=20.0, depths=1e-3, duration=0.05)
+    assert np.all(d.motor_torque.values == 20.0) and np.all(d.crack_depth.values == 1e-3)
+    with pytest.raises(gearsim.errors.ParameterTypeError, match="motor_torque must be a number or a"):
+        gearsim.datasets.crack_severity(4, motor_torque="x")

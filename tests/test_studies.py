@@ -87,7 +87,7 @@ def test_waterfall_rows_and_labels():
     assert len(ax.lines) >= 3 and ax.get_xlim() == (0.0, 4000.0)
     # rows are offset: the lowest point of each row is at or above the previous row's base
     bases = [line.get_ydata().min() for line in ax.lines[:3]]
-    assert bases == sorted(bases)
+    assert bases[1] - bases[0] > 0 and bases[2] - bases[1] > 0
 
 
 def test_time_frequency_grid_shares_one_scale_and_max_components():
@@ -118,3 +118,19 @@ def test_residual_plot_and_spectrum_markers():
     assert fig.axes[0].get_ylabel() == "residual (m/s$^2$)" and fig.axes[1].get_xlabel() == "frequency (Hz)"
     ax = gearsim.plot.plot_spectrum(r.y_p_acc, r.fs, mesh_frequency=1000.0, sideband_spacing=40.0, fmax=3500.0)
     assert len([line for line in ax.lines if line.get_linestyle() == ":"]) == 9  # 3 harmonics x (line + 2 sidebands)
+
+
+def test_wheel_crack_growth_reads_the_wheel_sidebands():
+    # the wheel turns at 33.3 Hz: its crack puts sidebands at k f_mesh +- 33.3 Hz; a 0.06 s
+    # record (two wheel revolutions) puts them on bins
+    s = studies.crack_growth([0.0, 2e-3], gear="wheel", duration=0.06, transient=0.03)
+    assert s.rotation_frequency == pytest.approx(40.0 * 25 / 30)
+    sb = s.sidebands()
+    assert sb[0] < 1e-4 * sb[1] and sb[1] > 0.1
+
+
+def test_signal_checked_before_running_and_values_any_iterable():
+    with pytest.raises(gearsim.errors.ParameterError, match="signal = 'zz' is not one of"):
+        studies.friction([0.0], signal="zz")
+    s = studies.friction(iter([0.0, 0.01]), **SHORT)
+    assert s.values.tolist() == [0.0, 0.01]

@@ -261,7 +261,8 @@ def test_ctrl_c_stops_a_local_sweep_and_keeps_its_finished_batches(tmp_path):
     finally:
         timer.cancel()
     stored = len(json.loads((store / "manifest.json").read_text())) if (store / "manifest.json").exists() else 0
-    assert stored < 16  # stopped early
+    # stopped early, and the batches running at the interrupt finished and were kept
+    assert 0 < stored < 16
     ran: list[int] = []
     ds = gearsim.sweep(BASE, grid, features=f, store=store, batch_size=1, map=counting_map(ran))
     assert len(ran) == 16 - stored
@@ -308,3 +309,22 @@ def test_dask_progress_widget_in_jupyter(monkeypatch, reference, thread_client):
     monkeypatch.setattr(distributed, "progress", lambda futures, notebook: shown.append((len(futures), notebook)))
     xr.testing.assert_identical(run(client=thread_client, progress=True), reference)
     assert shown and shown[0][1] is True and shown[0][0] >= 1
+
+
+def test_review_regressions(tmp_path):
+    # the integrator can be swept (its name is a coordinate; the solver that ran a variable)
+    ds = gearsim.sweep(BASE, {"method": ["dop853", "radau"], "duration": 0.03},
+                       features=gearsim.Features(indicators=("rms",)), progress=False)
+    assert ds.method.values.tolist() == ["dop853", "radau"] and ds.solver.values.tolist() == ["dop853", "radau"]
+    # an edited custom feature under the same name is not served from the store
+    store = tmp_path / "s"
+    for value in (1.0, 2.0):
+        f = gearsim.Features(indicators=(), custom=lambda x, r, value=value: {"a": value})
+        out = gearsim.sweep(BASE, {"duration": 0.03}, features=f, store=store, progress=False)
+        assert out.a.values.tolist() == [value]
+    # a shared store with different features reopens, missing values NaN
+    ds = gearsim.open_sweep(store)
+    assert ds.sizes["case"] == 2 and sorted(ds.a.values.tolist()) == [1.0, 2.0]
+    with pytest.raises(gearsim.errors.ParameterError, match="is not a gearsim sweep store"):
+        gearsim.open_sweep(tmp_path / "typo")
+    assert not (tmp_path / "typo").exists()

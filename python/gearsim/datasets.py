@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from .errors import ParameterError
+from .errors import ParameterError, ParameterTypeError
 from .features import Features
 from .sweep import sweep
 from .system import System
@@ -16,7 +16,11 @@ from .system import System
 __all__ = ["crack_severity"]
 
 
-def _range(name: str, value: Sequence[float], unit: str, lo: float = 0.0) -> tuple[float, float]:
+def _range(name: str, value: Sequence[float] | float, unit: str, lo: float = 0.0) -> tuple[float, float]:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = (value, value)  # a fixed condition
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+        raise ParameterTypeError(f"{name} must be a number or a (low, high) pair ({unit}), got {value!r}")
     if len(value) != 2:
         raise ParameterError(f"{name} = {value!r} is out of range: a (low, high) pair ({unit})")
     a, b = (v.real(name, x, f"a number >= {lo} ({unit})") for x in value)
@@ -66,11 +70,11 @@ def crack_severity(
         Seed of every random draw.
     depths : sequence of float
         Crack depth of each severity class (m, along the crack from the root; 0 is healthy).
-    motor_torque, pinion_rpm, friction : (low, high)
-        Ranges of the motor torque (N m), pinion speed (rev/min) and friction coefficient.
-    noise_level : (low, high)
+    motor_torque, pinion_rpm, friction : (low, high) or float
+        Ranges of the motor torque (N m), pinion speed (rev/min) and friction coefficient; one number fixes the condition.
+    noise_level : (low, high) or float
         Range of the noise RMS over the RMS of the filtered signal.
-    transfer_frequency, transfer_damping : (low, high)
+    transfer_frequency, transfer_damping : (low, high) or float
         Ranges of the transfer-path resonance (Hz, below fs/2) and its damping ratio.
     duration, fs : float
         Record length (s; at least one pinion revolution at the lowest speed) and sampling
@@ -96,7 +100,7 @@ def crack_severity(
           ``noise_level``, ``noise_seed``; also ``duration`` (s), ``fs`` (Hz), ``case_key``;
         - ``signal`` (case, time): the measured pinion acceleration along the line of
           action (m/s^2), with ``time`` (s), when ``keep_signals``;
-        - one variable per feature (see :class:`gearsim.Features`), ``method``,
+        - one variable per feature (see :class:`gearsim.Features`), ``solver``,
           ``contact_lost``, ``back_contact``;
         - attributes: ``depths`` (m), ``seed``, ``features``, ``base_system`` (JSON).
 
@@ -110,6 +114,10 @@ def crack_severity(
     """
     n = v.integer("n_cases", n_cases, 1)
     rng = np.random.default_rng(v.integer("seed", seed, 0))
+    if isinstance(depths, (int, float)) and not isinstance(depths, bool):
+        depths = (depths,)
+    if isinstance(depths, (str, bytes)) or not isinstance(depths, Sequence):
+        raise ParameterTypeError(f"depths must be a sequence of crack depths (m), got {depths!r}")
     depth_list = [v.real("depths", d, "crack depths >= 0 (m)") for d in depths]
     if not depth_list or min(depth_list) < 0:
         raise ParameterError(f"depths = {list(depths)!r} is out of range: one or more crack depths >= 0 (m)")

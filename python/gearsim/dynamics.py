@@ -18,10 +18,14 @@ from .system import System
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["simulate", "Response", "load", "COORDINATES"]
+__all__ = ["simulate", "Response", "load", "COORDINATES", "SIGNALS"]
 
 #: The eight coordinates, in the order of ``Response.states`` (then their rates).
 COORDINATES = ("theta_m", "theta_p", "theta_g", "theta_l", "x_p", "y_p", "x_g", "y_g")
+#: Every name :meth:`Response.signal` accepts: the coordinates, their ``_vel`` and ``_acc``,
+#: and the mesh quantities.
+SIGNALS = (COORDINATES + tuple(f"{c}_{k}" for c in COORDINATES for k in ("vel", "acc"))
+           + ("mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection", "dte"))
 _UNITS = {"theta": "rad", "x": "m", "y": "m"}
 
 #: Typical magnitudes of the 16 states; the default absolute tolerance is rtol times these

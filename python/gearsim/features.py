@@ -13,7 +13,7 @@ from typing import Any, Literal
 import numpy as np
 
 from . import _validate as v
-from .dynamics import COORDINATES, Response
+from .dynamics import SIGNALS, Response
 from .errors import ParameterError, ParameterTypeError
 from .signal import Indicators, indicators, spectrum
 
@@ -21,7 +21,6 @@ __all__ = ["Features", "transfer_path", "measure"]
 
 #: Every scalar condition indicator of :class:`gearsim.Indicators`.
 INDICATORS = tuple(f.name for f in fields(Indicators) if f.name != "revolutions")
-_MESH_SIGNALS = ("mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection", "dte")
 
 
 @dataclass(frozen=True)
@@ -81,8 +80,7 @@ class Features:
     custom: Callable[[np.ndarray, Response], Mapping[str, float]] | None = None
 
     def __post_init__(self) -> None:
-        names = COORDINATES + tuple(f"{c}_{k}" for c in COORDINATES for k in ("vel", "acc")) + _MESH_SIGNALS
-        v.choice("signal", self.signal, names)
+        v.choice("signal", self.signal, SIGNALS)
         if isinstance(self.indicators, str) or not isinstance(self.indicators, Sequence):
             raise ParameterTypeError(f"indicators must be a sequence of names, got {self.indicators!r}")
         for name in self.indicators:
@@ -220,7 +218,7 @@ def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0
 
 def _fingerprint(f: Callable[..., Any]) -> str:
     """The qualified name of a feature function and a hash of what it computes (its byte code,
-    constants and closure values), so a store never returns results of an edited function or
+    constants, default arguments and closure values), so a store never returns results of an edited function or
     of another lambda with the same name."""
     name = f"{getattr(f, '__module__', '?')}.{getattr(f, '__qualname__', repr(f))}"
     code = getattr(f, "__code__", None)
@@ -238,6 +236,7 @@ def _fingerprint(f: Callable[..., Any]) -> str:
                 h.update(repr(const).encode())
 
     add(code)
+    h.update(repr((getattr(f, "__defaults__", None), getattr(f, "__kwdefaults__", None))).encode())
     for cell in getattr(f, "__closure__", None) or ():
         try:
             h.update(repr(cell.cell_contents).encode())

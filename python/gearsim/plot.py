@@ -274,7 +274,7 @@ def plot_time_frequency(
     cmap: str = "viridis",
     axes: Sequence[matplotlib.axes.Axes] | None = None,
 ) -> Any:
-    """Images of several time-frequency representations side by side (the paper's Figs.
+    """Images of several time-frequency representations, one per row (the paper's Figs.
     15-17), each normalised to its own maximum so CWT, SPWVD and S-transform share one colour
     scale (0-1) when ``shared_scale`` (their absolute units differ).
 

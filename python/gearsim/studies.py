@@ -20,7 +20,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -29,7 +29,7 @@ import numpy as np
 from . import _validate as v
 from .crack import Crack
 from .batch import simulate_many
-from .dynamics import Response
+from .dynamics import SIGNALS, Response
 from .errors import ParameterError, ParameterTypeError
 from .signal import Indicators, indicators, spectrum
 from .system import System
@@ -68,7 +68,8 @@ class Study:
         Single-sided amplitude spectra (rectangular window; whole hunting periods put the
         kinematic lines on bins), in the unit of the signal.
     indicators : tuple of Indicators
-        Of the signal, for the gear under test (the pinion, ``rotation_frequency``).
+        Of the signal, for the gear under test (``rotation_frequency``: the pinion's, or the
+        cracked wheel's in a wheel crack-growth study).
     contact_lost : ndarray of bool
         Whether the teeth separated in each run.
     mesh_frequency, rotation_frequency, fs : float
@@ -142,18 +143,22 @@ def _label(parameter: str, value: float) -> str:
     return "healthy" if value == 0 else f"crack {value * 1e3:.3g} mm"
 
 
-def _run(parameter: str, unit: str, values: Sequence[float], cases: Callable[[float], dict[str, Any]],
+def _run(parameter: str, unit: str, values: Iterable[float], cases: Callable[[float], dict[str, Any]],
          system: System | None, signal: str, duration: float, transient: float, output: str,
-         keep_responses: bool, progress: Callable[[str], None] | None) -> Study:
+         keep_responses: bool, progress: Callable[[str], None] | None, gear: str = "pinion") -> Study:
     if system is None:
         system = System.paper()
     elif not isinstance(system, System):
         raise ParameterTypeError(f"system must be a gearsim.System, got {type(system).__name__}")
     if not isinstance(signal, str):
         raise ParameterTypeError(f"signal must be a str such as 'y_p_acc', got {signal!r}")
+    v.choice("signal", signal, SIGNALS)  # before any run, not after all of them
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        raise ParameterTypeError(f"values must be a sequence of numbers, got {type(values).__name__}")
+    values = list(values)
     if len(values) == 0:
         raise ParameterError(f"values is empty: give at least one {parameter} value")
-    fr = system.pinion_speed / (2 * math.pi)
+    fr = system.pinion_rotation_frequency if gear == "pinion" else system.wheel_rotation_frequency
     if progress is not None:
         progress(f"{parameter}: {len(values)} runs ({', '.join(_label(parameter, x) for x in values)})")
     # one parallel call in the Rust core; bit for bit the records of one-by-one simulate()
@@ -268,7 +273,8 @@ def crack_growth(lengths: Sequence[float] | None = None, *, system: System | Non
     tooth : int
         Cracked tooth.
     gear : {"pinion", "wheel"}
-        Gear with the crack; the indicators always use the pinion's rotation frequency.
+        Gear with the crack; the sidebands and the indicators use its rotation frequency
+        (40 or 33.3 Hz at 2400 rpm).
     friction, backlash : float, optional
         Override the system's values for every run.
 
@@ -285,6 +291,8 @@ def crack_growth(lengths: Sequence[float] | None = None, *, system: System | Non
     """
     if system is None:
         system = System.paper()
+    if lengths is not None:
+        lengths = list(lengths)
     if lengths is None:
         q1max = Crack.stage2(0.0, angle=angle, tooth=tooth, gear=gear).q1(system.pair)
         lengths = (0.0, *(q1max + q2 for q2 in FIG4_Q2))
@@ -297,4 +305,4 @@ def crack_growth(lengths: Sequence[float] | None = None, *, system: System | Non
         return {"crack": crack, "friction": friction, "backlash": backlash}
 
     return _run("crack_length", "m", lengths, case, system, signal, duration, transient, output, keep_responses,
-                progress)
+                progress, gear=gear)

@@ -179,7 +179,7 @@ def _run_batch(job: _BatchJob) -> list[dict[str, Any]]:
             rec["info"] = {"method": r.method, "contact_lost": bool(r.contact_lost), "back_contact": bool(r.back_contact)}
             if job.keep_signals:
                 rec["signal"], rec["time"] = x, r.t
-        except (GearsimError, ValueError, ArithmeticError) as e:
+        except Exception as e:  # noqa: BLE001 - a user feature may raise anything; the case records it, SweepError reports it
             rec["error"] = f"{type(e).__name__}: {e}"
         records.append(rec)
     return records
@@ -234,7 +234,7 @@ def _locally(jobs: list[_BatchJob], threads: int | None, finished: Callable[[lis
     """Batches on ``threads`` Python threads (default ``RAYON_NUM_THREADS`` or one per core),
     each batch one simulate_many call on one Rust thread: the kernels release the GIL, and
     the features of one batch are computed while the others simulate."""
-    from concurrent.futures import ThreadPoolExecutor
+    from concurrent.futures import ThreadPoolExecutor, as_completed
 
     env = os.environ.get("RAYON_NUM_THREADS", "")
     k = threads or (int(env) if env.isdigit() and int(env) > 0 else os.cpu_count() or 1)
@@ -243,12 +243,23 @@ def _locally(jobs: list[_BatchJob], threads: int | None, finished: Callable[[lis
             finished(_run_batch(replace(job, n_threads=1 if k == 1 else threads)))
         return
     ex = ThreadPoolExecutor(max_workers=min(k, len(jobs)))
+    futures = [ex.submit(_run_batch, replace(job, n_threads=1)) for job in jobs]
+    done: set[Any] = set()
     try:
-        for out in ex.map(_run_batch, [replace(job, n_threads=1) for job in jobs]):
-            finished(out)
-    finally:
-        # on Ctrl-C: drop the batches not started; the running ones finish (one batch each)
-        ex.shutdown(wait=True, cancel_futures=True)
+        for future in as_completed(futures):  # store each batch as soon as it is finished
+            done.add(future)
+            finished(future.result())
+    except BaseException:
+        # Ctrl-C (or a failure): drop the batches not started, let the running ones finish
+        # (one batch each) and keep every finished batch before re-raising
+        for future in futures:
+            future.cancel()
+        ex.shutdown(wait=True)
+        for future in futures:
+            if future not in done and future.done() and not future.cancelled() and future.exception() is None:
+                finished(future.result())
+        raise
+    ex.shutdown(wait=True)
 
 
 def _cost(case: _Case) -> float:
