@@ -169,7 +169,21 @@ def _gear(path: str, name: str, values: dict[str, Any], default: Gear) -> Gear:
 
 def read_toml(path: str | Path) -> dict[str, Any]:
     """The tables of a TOML file; :class:`~gearsim.errors.ConfigError` (without the file name,
-    which callers put in front) when it is missing, unreadable or not TOML."""
+    which callers put in front) when it is missing, unreadable or not TOML.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from gearsim.config import read_toml
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "a.toml"
+    >>> _ = p.write_text("[system]\\nmotor_torque = 10.0\\n")
+    >>> read_toml(p)
+    {'system': {'motor_torque': 10.0}}
+    >>> read_toml(p.with_name("missing.toml"))
+    Traceback (most recent call last):
+    ...
+    gearsim.errors.ConfigError: config file not found
+    """
     try:
         return tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -196,6 +210,16 @@ def load_config(path: str | Path) -> RunConfig:
     gearsim.errors.ConfigError
         Missing or unreadable file, TOML syntax error, unknown section or key, wrong type,
         value out of range; the message is one line naming the key.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from gearsim.config import load_config
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "run.toml"
+    >>> _ = p.write_text('[crack]\\nq2 = 0.8e-3\\n[simulate]\\nduration = 0.1\\noutput = "measured"\\n')
+    >>> cfg = load_config(p)
+    >>> round(cfg.crack.q2(cfg.system.pair), 6), cfg.simulate["output"]
+    (0.0008, 'measured')
     """
     p = Path(path)
     where = str(p)

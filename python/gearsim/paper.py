@@ -64,6 +64,13 @@ class Claim:
         Whether the measurement supports the statement.
     note : str
         How it was measured, and why gearsim differs where it does.
+
+    Examples
+    --------
+    >>> from gearsim.paper import Claim
+    >>> c = Claim("mesh_line", ["fig06.png"], "The mesh line is at 1000 Hz.", {"line_hz": 1000.0}, True)
+    >>> c.reproduced, c.measured["line_hz"]
+    (True, 1000.0)
     """
 
     id: str
@@ -110,6 +117,15 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     -------
     dict
         The content of ``summary.json``: settings, key numbers and the list of claims.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from gearsim.paper import reproduce
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> summary = reproduce(out, quick=True, log=lambda message: None)
+    >>> len(summary["claims"]), (out / "report.html").exists(), (out / "fig18_max_components.png").exists()
+    (13, True, True)
     """
     try:
         import matplotlib
@@ -219,7 +235,16 @@ def _jsonable(x: Any) -> Any:
 def shock_times(x: np.ndarray, fs: float, *, min_separation: float = 0.01) -> np.ndarray:
     """Times (s) of the shocks of a residual signal: peaks of |x| picked like
     :func:`gearsim.max_component` (above half-way between median and maximum,
-    ``min_separation`` apart)."""
+    ``min_separation`` apart).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gearsim.paper import shock_times
+    >>> x = np.zeros(2000); x[[100, 600, 1100, 1600]] = 1.0
+    >>> shock_times(x, 20000.0).tolist()
+    [0.005, 0.03, 0.055, 0.08]
+    """
     t = np.arange(x.size) / fs
     tfr = TimeFrequency(t=t, f=np.zeros(1), values=np.abs(np.asarray(x, dtype=float))[None, :], kind="residual",
                         fs=fs)

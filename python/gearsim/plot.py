@@ -333,6 +333,17 @@ def plot_max_components(
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, gearsim
+    >>> x = np.zeros(2000); x[[250, 750, 1250, 1750]] = 1.0
+    >>> m = gearsim.max_component(gearsim.stransform(x, 20000.0, fmax=5000.0, hop=5))
+    >>> fig = gearsim.plot.plot_max_components([m], expected_period=0.025)
+    >>> fig.axes[0].get_ylabel()
+    'max |stransform|'
     """
     fig, panels = _panels(axes, len(components), 2.2)
     for ax, m in zip(panels, components):
@@ -358,6 +369,18 @@ def plot_residual(
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, gearsim
+    >>> t = np.arange(2000) / 20000.0
+    >>> x = np.sin(2 * np.pi * 1000 * t); x[[250, 750, 1250, 1750]] += 1.0
+    >>> d = gearsim.residual(x, 20000.0, 1000.0, 40.0)
+    >>> fig = gearsim.plot.plot_residual(d, rotation_frequency=40.0, unit="m/s$^2$")
+    >>> fig.axes[0].get_ylabel()
+    'residual (m/s$^2$)'
     """
     fig, (a0, a1) = _panels(axes, 2, 2.5)
     t = np.arange(d.residual.size) / d.fs

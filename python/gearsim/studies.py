@@ -74,6 +74,13 @@ class Study:
         Whether the teeth separated in each run.
     mesh_frequency, rotation_frequency, fs : float
         Hz.
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> s = gearsim.studies.backlash([0.0, 20e-6], duration=0.05, transient=0.02)
+    >>> s.amplitude.shape[0], s.records()[1]["backlash"], s.contact_lost.tolist()
+    (2, 2e-05, [False, False])
     """
 
     parameter: str

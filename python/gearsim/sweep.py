@@ -30,7 +30,7 @@ __all__ = ["sweep", "open_sweep", "PARAMETERS"]
 _SYSTEM = tuple(f.name for f in fields(System) if f.name != "pair")
 _CRACK = {"crack_depth": "depth", "crack_angle": "angle", "crack_tooth": "tooth", "crack_gear": "gear",
           "crack_measured_from": "measured_from"}
-_SIMULATE = ("duration", "fs", "transient", "rtol", "method", "output", "max_steps")
+_SIMULATE = ("duration", "fs", "transient", "rtol", "atol", "method", "output", "max_steps")
 _MEASURE = {"transfer_frequency": None, "transfer_damping": 0.05, "noise_level": 0.0, "noise_seed": None}
 #: Every name a sweep case may set.
 PARAMETERS = _SYSTEM + ("pinion_rpm",) + tuple(_CRACK) + _SIMULATE + tuple(_MEASURE)

@@ -58,7 +58,18 @@ def _table(config: dict[str, Any], name: str) -> dict[str, Any]:
 
 
 def load_config(path: Path) -> dict[str, Any]:
-    """The keyword arguments of :func:`gearsim.sweep` described by the TOML file ``path``."""
+    """The keyword arguments of :func:`gearsim.sweep` described by the TOML file ``path``.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from gearsim.sweep_config import load_config
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "sweep.toml"
+    >>> _ = p.write_text("[grid]\\ncrack_depth = [0.0, 1e-3]\\nduration = 0.05\\n[sweep]\\nbatch_size = 4\\n")
+    >>> kwargs = load_config(p)
+    >>> kwargs["grid_or_cases"], kwargs["batch_size"]
+    ({'crack_depth': [0.0, 0.001], 'duration': 0.05}, 4)
+    """
     from .features import Features
     from .system import System
 

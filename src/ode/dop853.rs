@@ -241,7 +241,7 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
                 self.stats.rejected_steps += 1;
             };
             if self.stats.accepted_steps > self.options.max_steps {
-                return Err(OdeError::TooManySteps { t, steps: self.stats.accepted_steps });
+                return Err(OdeError::TooManySteps { t, steps: self.options.max_steps });
             }
             events(t_new, &y_new, &mut g_new[..n_events]);
             // with events every step gets a dense output: grazes are looked for inside it

@@ -389,7 +389,7 @@ impl<const N: usize> SegmentSolver<N> for Radau<N> {
                 first_step = t_new - t;
             }
             if self.stats.accepted_steps > self.options.max_steps {
-                return Err(OdeError::TooManySteps { t, steps: self.stats.accepted_steps });
+                return Err(OdeError::TooManySteps { t, steps: self.options.max_steps });
             }
             let hs = t_new - t;
             let safety = 0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iters) as f64;
