@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -64,25 +63,17 @@ def _simulate(args: argparse.Namespace) -> None:
 
 
 def _stiffness(args: argparse.Namespace) -> None:
-    import json
-
-    import numpy as np
-
+    from ._npz import save_npz
     from .config import load_config
-    from .stiffness import mesh_stiffness
-
     from .errors import ConfigError, ParameterError, ParameterTypeError
+    from .stiffness import mesh_stiffness
 
     cfg = load_config(args.config)
     try:
         k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
     except (ParameterError, ParameterTypeError) as e:
         raise ConfigError(f"{cfg.source}: [stiffness] {e}") from None
-    d = k.to_dict()
-    arrays: dict[str, Any] = {key: val for key, val in d.items() if isinstance(val, np.ndarray)}
-    meta = {key: val for key, val in d.items() if not isinstance(val, np.ndarray)}
-    out = args.out if args.out.suffix == ".npz" else args.out.with_suffix(args.out.suffix + ".npz")
-    np.savez_compressed(out, meta=np.array(json.dumps(meta)), **arrays)
+    out = save_npz(args.out, k.to_dict())
     print(f"{out}: {k.total.size} points, min/mean/max {k.min:.4e}/{k.mean:.4e}/{k.max:.4e} N/m")
 
 

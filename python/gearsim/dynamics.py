@@ -126,15 +126,12 @@ class Response:
     def save(self, path: str | Path) -> Path:
         """Write an ``.npz`` with every array and every parameter; :func:`gearsim.load`
         reads it back, and ``gearsim.simulate(**load(path).rerun_arguments())`` re-runs it."""
-        import json
+        from ._npz import save_npz
 
-        path = Path(path)
-        meta = {k: val for k, val in self.to_dict().items() if not isinstance(val, np.ndarray)}
-        meta["duration"] = len(self.t) / self.fs
-        meta["transient"] = float(self.t[0]) if len(self.t) else 0.0
-        arrays: dict[str, Any] = {k: val for k, val in self.to_dict().items() if isinstance(val, np.ndarray)}
-        np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
-        return path if path.suffix == ".npz" else path.with_suffix(path.suffix + ".npz")
+        content = self.to_dict()
+        content["duration"] = len(self.t) / self.fs
+        content["transient"] = float(self.t[0]) if len(self.t) else 0.0
+        return save_npz(path, content)
 
     def rerun_arguments(self) -> dict[str, Any]:
         """Keyword arguments of :func:`simulate` that reproduce this record."""

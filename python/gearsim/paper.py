@@ -170,7 +170,7 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     figs.cracked_response(run, cracked, healthy_run, growth, detect, system)
 
     run.stage("Fig. 12: residual signal")
-    decomposition = residual(cracked.y_p_acc, cracked.fs, system.mesh_frequency, 40.0)
+    decomposition = residual(cracked.y_p_acc, cracked.fs, system.mesh_frequency, system.pinion_rotation_frequency)
     figs.residual_signal(run, decomposition)
 
     run.stage("Figs. 13-14: backlash with the crack")
