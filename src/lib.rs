@@ -5,3 +5,4 @@ pub mod ode;
 pub mod stiffness;
 mod python;
 pub mod signal;
+pub mod simd;

@@ -272,7 +272,7 @@ type RhsFn = unsafe fn(&GearModel, f64, &State, &Mode) -> State;
 impl GearModel {
     pub fn segment_rhs(&self, mode: Mode) -> SegmentRhs<'_> {
         #[cfg(target_arch = "x86_64")]
-        let rhs: RhsFn = if avx2_rhs() { rhs_avx2 } else { rhs_baseline };
+        let rhs: RhsFn = if crate::simd::use_avx2() { rhs_avx2 } else { rhs_baseline };
         #[cfg(not(target_arch = "x86_64"))]
         let rhs: RhsFn = rhs_baseline;
         SegmentRhs { model: self, mode, rhs }
@@ -282,7 +282,7 @@ impl GearModel {
 impl Rhs<16> for SegmentRhs<'_> {
     #[inline(always)]
     fn eval(&mut self, t: f64, z: &State) -> State {
-        // SAFETY: `rhs` is rhs_avx2 only when the CPU has AVX2 (segment_rhs, avx2_rhs).
+        // SAFETY: `rhs` is rhs_avx2 only when the CPU has AVX2 (segment_rhs, simd::use_avx2).
         unsafe { (self.rhs)(self.model, t, z, &self.mode) }
     }
 }
@@ -297,13 +297,4 @@ fn rhs_baseline(model: &GearModel, t: f64, z: &State, mode: &Mode) -> State {
 #[inline(never)]
 fn rhs_avx2(model: &GearModel, t: f64, z: &State, mode: &Mode) -> State {
     model.rhs(t, z, mode).0
-}
-
-/// Whether the AVX2 copy of the right-hand side may run: the CPU has AVX2 and
-/// GEARSIM_BASELINE_SIMD is not set (the rule of the integrator's dispatch in simulate.rs,
-/// read once per process: the environment is too slow to consult per segment).
-#[cfg(target_arch = "x86_64")]
-fn avx2_rhs() -> bool {
-    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("GEARSIM_BASELINE_SIMD").is_none())
 }

@@ -290,10 +290,9 @@ pub fn simulate(
     let options = Options { rtol: sampling.rtol, atol: sampling.atol, max_step: f64::INFINITY, max_steps: sampling.max_steps };
     match method {
         Method::Dop853 => {
-            // GEARSIM_BASELINE_SIMD=1 keeps the baseline build (to check that both agree).
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("GEARSIM_BASELINE_SIMD").is_none() {
-                // SAFETY: the CPU has AVX2, checked just above.
+            if crate::simd::use_avx2() {
+                // SAFETY: use_avx2 is true only on a CPU with AVX2.
                 return unsafe { run_dop853_avx2(model, z0, sampling, options, cancel) };
             }
             run(model, z0, sampling, Dop853::new(options), cancel)
