@@ -255,12 +255,7 @@ pub struct SimulationError {
 
 impl SimulationError {
     pub fn time(&self) -> f64 {
-        match self.error {
-            OdeError::StepSizeUnderflow { t, .. }
-            | OdeError::TooManySteps { t, .. }
-            | OdeError::NotFinite { t }
-            | OdeError::Cancelled { t } => t,
-        }
+        self.error.time()
     }
 }
 

@@ -65,17 +65,31 @@ pub trait Dense<const N: usize> {
     fn eval(&self, t: f64) -> SVector<f64, N>;
 }
 
-/// Why an integration failed.
-#[derive(Debug, Clone, PartialEq)]
+/// Why an integration failed. The message (Display) is what `gearsim.errors.SolverError`
+/// shows, so it names the time reached and, for a limit, the limit.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OdeError {
     /// The step size fell below the round-off limit at time `t`.
+    #[error("step size underflow (h = {h:.3e} s) at t = {t:.9} s")]
     StepSizeUnderflow { t: f64, h: f64 },
     /// More than the allowed number of steps.
+    #[error("step limit of {steps} steps reached at t = {t:.9} s")]
     TooManySteps { t: f64, steps: u64 },
     /// The right-hand side or the state became NaN or infinite at time `t`.
+    #[error("the state became NaN or infinite at t = {t:.9} s")]
     NotFinite { t: f64 },
     /// Stopped from outside (Ctrl-C).
+    #[error("cancelled at t = {t:.9} s")]
     Cancelled { t: f64 },
+}
+
+impl OdeError {
+    /// The time the integration reached (s).
+    pub fn time(&self) -> f64 {
+        match *self {
+            OdeError::StepSizeUnderflow { t, .. } | OdeError::TooManySteps { t, .. } | OdeError::NotFinite { t } | OdeError::Cancelled { t } => t,
+        }
+    }
 }
 
 /// Solver settings.
@@ -223,4 +237,23 @@ pub(crate) fn first_event<const N: usize>(
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::OdeError;
+
+    #[test]
+    fn messages_name_the_time_and_the_limit() {
+        let cases = [
+            (OdeError::StepSizeUnderflow { t: 0.5, h: 1.25e-17 }, "step size underflow (h = 1.250e-17 s) at t = 0.500000000 s"),
+            (OdeError::TooManySteps { t: 0.125, steps: 50 }, "step limit of 50 steps reached at t = 0.125000000 s"),
+            (OdeError::NotFinite { t: 1.0 }, "the state became NaN or infinite at t = 1.000000000 s"),
+            (OdeError::Cancelled { t: 2.0 }, "cancelled at t = 2.000000000 s"),
+        ];
+        for (e, msg) in cases {
+            assert_eq!(e.to_string(), msg);
+        }
+        assert_eq!(OdeError::TooManySteps { t: 0.125, steps: 50 }.time(), 0.125);
+    }
 }

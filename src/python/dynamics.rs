@@ -10,7 +10,6 @@ use super::signal::{interruptible, pool};
 use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
 use crate::dynamics::simulate::{self as kernel, Method, STATE_SCALE, Sampling, Tvms};
 use crate::error::GearError;
-use crate::ode::OdeError;
 use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
 use numpy::ndarray::Array2;
@@ -130,15 +129,6 @@ impl PySystem {
     }
 }
 
-fn ode_message(e: &OdeError) -> String {
-    match e {
-        OdeError::StepSizeUnderflow { t, h } => format!("step size underflow (h = {h:.3e} s) at t = {t:.9} s"),
-        OdeError::TooManySteps { t, steps } => format!("step limit of {steps} steps reached at t = {t:.9} s"),
-        OdeError::NotFinite { t } => format!("the state became NaN or infinite at t = {t:.9} s"),
-        OdeError::Cancelled { t } => format!("cancelled at t = {t:.9} s"),
-    }
-}
-
 fn solver_error(py: Python<'_>, msg: String, t: f64) -> PyErr {
     match py.import("gearsim.errors").and_then(|m| m.getattr("SolverError")).and_then(|c| c.call1((msg.clone(), t))) {
         Ok(inst) => PyErr::from_value(inst),
@@ -197,7 +187,7 @@ fn case_of(
 fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
     match e {
         CaseError::Model(g) => to_py(py, g),
-        CaseError::Solver(s) => solver_error(py, ode_message(&s.error), s.time()),
+        CaseError::Solver(s) => solver_error(py, s.error.to_string(), s.time()),
     }
 }
 
