@@ -1,23 +1,21 @@
 //! Bindings of the dynamics kernel. The Python `System` dataclass has validated every field;
-//! here they are read by attribute, the simulation runs with the GIL released, and Ctrl-C
-//! is polled every few thousand steps (a batch: polled by the calling thread, which cancels
-//! the rayon workers through an AtomicBool).
-use super::errors::to_py;
-use super::stiffness::{PyCrack, PyGear};
+//! here they are read by attribute, and a simulation (one or a batch on rayon) runs on the
+//! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
+//! which cancels the kernel through an AtomicBool it polls once per step.
+use super::args::{PyCrack, PyGear};
+use super::errors::{solver_error, to_py};
+use super::runtime::{internal, interruptible, pool, rows};
+use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
 use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
-use super::signal::{interruptible, pool};
-use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
 use crate::dynamics::simulate::{self as kernel, Method, STATE_SCALE, Sampling, Tvms};
 use crate::error::GearError;
 use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
-use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1};
-use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use std::cell::{Cell, RefCell};
+use std::sync::atomic::Ordering;
 
 #[derive(FromPyObject)]
 pub struct PySystem {
@@ -129,13 +127,6 @@ impl PySystem {
     }
 }
 
-fn solver_error(py: Python<'_>, msg: String, t: f64) -> PyErr {
-    match py.import("gearsim.errors").and_then(|m| m.getattr("SolverError")).and_then(|c| c.call1((msg.clone(), t))) {
-        Ok(inst) => PyErr::from_value(inst),
-        Err(_) => PyRuntimeError::new_err(msg),
-    }
-}
-
 /// Reads one case's arguments into the kernel's `Case` (the Python layer has validated them).
 #[allow(clippy::too_many_arguments)]
 fn case_of(
@@ -187,7 +178,7 @@ fn case_of(
 fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
     match e {
         CaseError::Model(g) => to_py(py, g),
-        CaseError::Solver(s) => solver_error(py, s.error.to_string(), s.time()),
+        CaseError::Solver(s) => solver_error(py, &s.error),
     }
 }
 
@@ -214,29 +205,8 @@ pub fn simulate<'py>(
     let z0 = initial_state.map(|a| a.as_array().to_vec());
     let case = case_of(&pinion, &wheel, &system, crack.as_ref(), fs, first, count, rtol, atol.as_deref(), max_steps, z0.as_deref(), method)
         .map_err(|e| to_py(py, e))?;
-    let (result, interrupt) = py.detach(|| {
-        let calls = Cell::new(0u32);
-        let interrupt: RefCell<Option<PyErr>> = RefCell::new(None);
-        let cancel = || {
-            calls.set(calls.get().wrapping_add(1));
-            if calls.get() % 2048 != 0 {
-                return false;
-            }
-            match Python::attach(|py| py.check_signals()) {
-                Ok(()) => false,
-                Err(e) => {
-                    *interrupt.borrow_mut() = Some(e);
-                    true
-                }
-            }
-        };
-        let r = batch::run_case(&case, &cancel);
-        (r, interrupt.into_inner())
-    });
-    if let Some(e) = interrupt {
-        return Err(e);
-    }
-    let outcome = result.map_err(|e| case_error(py, e))?;
+    let outcome = interruptible(py, &None, |cancel| batch::run_case(&case, &|| cancel.load(Ordering::Relaxed)))?;
+    let outcome = outcome.map_err(|e| case_error(py, e))?;
     outcome_dict(py, outcome)
 }
 
@@ -276,7 +246,7 @@ pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option
         }
     }
     let p = pool(n_threads)?;
-    let mut results = interruptible(py, &p, |cancel| Ok(batch::simulate_many(&prepared, cancel)))?.into_iter();
+    let mut results = interruptible(py, &p, |cancel| batch::simulate_many(&prepared, cancel))?.into_iter();
     let out = PyList::empty(py);
     for bad in invalid {
         let item = match bad {
@@ -284,7 +254,7 @@ pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option
             None => match results.next() {
                 Some(Ok(o)) => outcome_dict(py, o)?.into_any(),
                 Some(Err(e)) => case_error(py, e).into_value(py).into_any().into_bound(py),
-                None => return Err(PyRuntimeError::new_err("gearsim internal error: a batch lost a case")),
+                None => return Err(internal("a batch lost a case")),
             },
         };
         out.append(item)?;
@@ -319,10 +289,6 @@ fn outcome_dict(py: Python<'_>, o: Outcome) -> PyResult<Bound<'_, PyDict>> {
     stats.set_item("events", rec.events)?;
     d.set_item("stats", stats)?;
     Ok(d)
-}
-
-fn rows(shape: (usize, usize), v: Vec<f64>) -> PyResult<Array2<f64>> {
-    Array2::from_shape_vec(shape, v).map_err(|e| PyRuntimeError::new_err(format!("gearsim internal error: {e}")))
 }
 
 /// The single-pair stiffness curve the dynamics uses, as Chebyshev pieces

@@ -1,7 +1,8 @@
 //! Maps kernel errors onto the exception classes of `gearsim.errors`, so that Python users
 //! see one hierarchy whether the Python layer or the kernel caught the problem.
 use crate::error::GearError;
-use pyo3::exceptions::PyValueError;
+use crate::ode::OdeError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 pub fn to_py(py: Python<'_>, e: GearError) -> PyErr {
@@ -15,5 +16,14 @@ pub fn to_py(py: Python<'_>, e: GearError) -> PyErr {
     match py.import("gearsim.errors").and_then(|m| m.getattr(class)) {
         Ok(cls) => PyErr::from_type(cls.cast_into().map_or_else(|_| py.get_type::<PyValueError>(), |t| t), msg),
         Err(_) => PyValueError::new_err(msg),
+    }
+}
+
+/// `gearsim.errors.SolverError(message, time)` for an integration that stopped.
+pub fn solver_error(py: Python<'_>, e: &OdeError) -> PyErr {
+    let msg = e.to_string();
+    match py.import("gearsim.errors").and_then(|m| m.getattr("SolverError")).and_then(|c| c.call1((msg.clone(), e.time()))) {
+        Ok(inst) => PyErr::from_value(inst),
+        Err(_) => PyRuntimeError::new_err(msg),
     }
 }

@@ -1,8 +1,13 @@
-//! pyo3 bindings: the only place that knows about Python. One file per domain.
+//! pyo3 bindings: the only place that knows about Python. One file per domain (dynamics,
+//! signal, stiffness), none importing another; what they share lives in `args` (inputs read
+//! by several domains), `errors` (the mapping onto `gearsim.errors`) and `runtime` (thread
+//! pool, interruptible runner, array helpers).
 use pyo3::prelude::*;
 
+mod args;
 mod dynamics;
 mod errors;
+mod runtime;
 mod signal;
 mod stiffness;
 

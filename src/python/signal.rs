@@ -1,13 +1,12 @@
 //! Bindings of the signal kernels (the Python layer validates the arguments first).
 use super::errors::to_py;
+use super::runtime::{array2, interruptible, pool};
 use crate::signal::{Double, Precision, Single, analytic, cwt as wavelet, indicators as ind, spectrum, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rustfft::num_complex::{Complex, Complex64};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Condvar, Mutex};
-use std::time::Duration;
+use std::sync::atomic::AtomicBool;
 
 /// Analytic signal (scipy.signal.hilbert convention).
 #[pyfunction]
@@ -123,17 +122,10 @@ where
     K: Transform<Single> + Transform<Double>,
 {
     if single {
-        array2(py, shape, interruptible(py, pool, |c| <K as Transform<Single>>::run(kernel, c))?)
+        array2(py, shape, interruptible(py, pool, |c| <K as Transform<Single>>::run(kernel, c))?.map_err(|e| to_py(py, e))?)
     } else {
-        array2(py, shape, interruptible(py, pool, |c| <K as Transform<Double>>::run(kernel, c))?)
+        array2(py, shape, interruptible(py, pool, |c| <K as Transform<Double>>::run(kernel, c))?.map_err(|e| to_py(py, e))?)
     }
-}
-
-/// A (rows, cols) array of row-major values.
-fn array2<'py, T: numpy::Element>(py: Python<'py>, shape: (usize, usize), v: Vec<T>) -> PyResult<Bound<'py, PyAny>> {
-    let arr = numpy::ndarray::Array2::from_shape_vec(shape, v)
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("gearsim internal error: {e}")))?;
-    Ok(arr.into_pyarray(py).into_any())
 }
 
 struct Spwvd {
@@ -242,67 +234,6 @@ pub fn istransform<'py>(py: Python<'py>, values: numpy::PyReadonlyArray2<'py, Co
     let v: Vec<Complex64> = values.as_array().iter().copied().collect();
     let x = py.detach(|| tfr::istransform(&v, n)).map_err(|e| to_py(py, e))?;
     Ok(x.into_pyarray(py))
-}
-
-/// A thread pool of `n` threads, or None for rayon's global pool (RAYON_NUM_THREADS or all cores).
-pub(super) fn pool(n: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
-    match n {
-        None => Ok(None),
-        Some(k) => rayon::ThreadPoolBuilder::new()
-            .num_threads(k)
-            .build()
-            .map(Some)
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("cannot start {k} threads: {e}"))),
-    }
-}
-
-fn run_in<T: Send>(pool: &Option<rayon::ThreadPool>, f: impl FnOnce() -> T + Send) -> T {
-    match pool {
-        Some(p) => p.install(f),
-        None => f(),
-    }
-}
-
-/// Runs a transform on a worker thread with the GIL released, polling for Ctrl-C from the
-/// calling thread (a rayon worker cannot check Python signals; packaging spec 4.3). The
-/// wait returns as soon as the worker is done, so short transforms pay no polling delay.
-pub(super) fn interruptible<T: Send>(
-    py: Python<'_>,
-    pool: &Option<rayon::ThreadPool>,
-    work: impl FnOnce(&AtomicBool) -> crate::error::Result<T> + Send,
-) -> PyResult<T> {
-    let cancel = AtomicBool::new(false);
-    let done = (Mutex::new(false), Condvar::new());
-    std::thread::scope(|s| {
-        let worker = s.spawn(|| {
-            let r = run_in(pool, || work(&cancel));
-            *done.0.lock().unwrap_or_else(|e| e.into_inner()) = true;
-            done.1.notify_all();
-            r
-        });
-        loop {
-            let finished = py.detach(|| {
-                let guard = done.0.lock().unwrap_or_else(|e| e.into_inner());
-                let (guard, _) = done
-                    .1
-                    .wait_timeout_while(guard, Duration::from_millis(50), |d| !*d)
-                    .unwrap_or_else(|e| e.into_inner());
-                *guard
-            });
-            if finished {
-                break;
-            }
-            if let Err(e) = py.check_signals() {
-                cancel.store(true, Ordering::Relaxed);
-                let _ = py.detach(|| worker.join());
-                return Err(e);
-            }
-        }
-        match worker.join() {
-            Ok(r) => r.map_err(|e| to_py(py, e)),
-            Err(_) => Err(pyo3::exceptions::PyRuntimeError::new_err("gearsim internal error: transform worker panicked")),
-        }
-    })
 }
 
 struct Cwt {

@@ -1,91 +1,18 @@
 //! Bindings of the stiffness kernels. Inputs are read from the attributes of the Python
-//! `Gear` and `Crack` dataclasses; the Python layer has already validated them, the kernels
-//! check again and their errors map onto `gearsim.errors`.
+//! `Gear` and `Crack` dataclasses (`args`); the Python layer has already validated them, the
+//! kernels check again and their errors map onto `gearsim.errors`.
+use super::args::{PyCrack, PyGear};
 use super::errors::to_py;
+use super::runtime::{internal, rows};
 use crate::error::GearError;
-use crate::stiffness::crack::{CrackSize, CrackSpec, CrackedGear};
 use crate::stiffness::fillet::FilletFoundation;
-use crate::stiffness::geometry::{GearGeometry, GearSpec, PairGeometry};
+use crate::stiffness::geometry::{GearGeometry, PairGeometry};
 use crate::stiffness::iso6336 as iso;
 use crate::stiffness::mesh::{self, PairModel};
 use crate::stiffness::tooth::RootModel;
-use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1};
-use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-#[derive(FromPyObject)]
-pub struct PyGear {
-    #[pyo3(attribute)]
-    teeth: u32,
-    #[pyo3(attribute)]
-    module: f64,
-    #[pyo3(attribute)]
-    face_width: f64,
-    #[pyo3(attribute)]
-    bore_radius: f64,
-    #[pyo3(attribute)]
-    pressure_angle: f64,
-    #[pyo3(attribute)]
-    youngs_modulus: f64,
-    #[pyo3(attribute)]
-    poisson_ratio: f64,
-    #[pyo3(attribute)]
-    addendum_coefficient: f64,
-    #[pyo3(attribute)]
-    dedendum_coefficient: f64,
-    #[pyo3(attribute)]
-    tip_radius_coefficient: f64,
-}
-
-impl PyGear {
-    pub fn spec(&self) -> GearSpec {
-        GearSpec {
-            teeth: self.teeth,
-            module: self.module,
-            face_width: self.face_width,
-            bore_radius: self.bore_radius,
-            pressure_angle: self.pressure_angle,
-            youngs_modulus: self.youngs_modulus,
-            poisson_ratio: self.poisson_ratio,
-            addendum_coefficient: self.addendum_coefficient,
-            dedendum_coefficient: self.dedendum_coefficient,
-            tip_radius_coefficient: self.tip_radius_coefficient,
-            profile_shift: 0.0,
-        }
-    }
-}
-
-#[derive(FromPyObject)]
-pub struct PyCrack {
-    #[pyo3(attribute)]
-    depth: f64,
-    #[pyo3(attribute)]
-    angle: f64,
-    #[pyo3(attribute)]
-    tooth: u32,
-    #[pyo3(attribute)]
-    gear: String,
-    #[pyo3(attribute)]
-    measured_from: String,
-}
-
-impl PyCrack {
-    pub fn spec(&self) -> Result<CrackSpec, GearError> {
-        let gear = match self.gear.as_str() {
-            "pinion" => CrackedGear::Pinion,
-            "wheel" => CrackedGear::Wheel,
-            _ => return Err(GearError::parameter("gear", f64::NAN, "\"pinion\" or \"wheel\"")),
-        };
-        let size = match self.measured_from.as_str() {
-            "root" => CrackSize::Depth(self.depth),
-            "centre_line" => CrackSize::Stage2(self.depth),
-            _ => return Err(GearError::parameter("measured_from", f64::NAN, "\"root\" or \"centre_line\"")),
-        };
-        Ok(CrackSpec { gear, tooth: self.tooth, angle: self.angle, size })
-    }
-}
 
 fn root_model(name: &str) -> Result<RootModel, GearError> {
     match name {
@@ -200,11 +127,6 @@ pub fn mesh_stiffness<'py>(
     Ok(d)
 }
 
-/// A row-major (slots, points) buffer as a 2-D array, moving the buffer (no copy).
-fn rows<T>(shape: (usize, usize), v: Vec<T>) -> PyResult<Array2<T>> {
-    Array2::from_shape_vec(shape, v).map_err(|e| PyRuntimeError::new_err(format!("gearsim internal error: {e}")))
-}
-
 /// The crack resolved on its tooth: q1, q2, q1_max, h_c, h_q, y_c (m).
 #[pyfunction]
 pub fn crack_geometry<'py>(
@@ -218,7 +140,7 @@ pub fn crack_geometry<'py>(
     let c = model
         .crack()
         .copied()
-        .ok_or_else(|| PyRuntimeError::new_err("gearsim internal error: crack not resolved"))?;
+        .ok_or_else(|| internal("crack not resolved"))?;
     let d = PyDict::new(py);
     for (k, v) in [("q1", c.q1), ("q2", c.q2), ("q1_max", c.q1_max), ("h_c", c.h_c), ("h_q", c.h_q), ("y_c", c.y_c)] {
         d.set_item(k, v)?;
