@@ -371,7 +371,8 @@ def _missed_exit(sol, evs, t_lo, t_hi, n_interior=8):
     Scan the dense output at n_interior points per step in (t_lo, t_hi); return the first
     crossing as (t, state, new_region) or None.
     """
-    ts = sol.t[(sol.t >= t_lo) & (sol.t <= t_hi)]
+    st = np.asarray(sol.t)  # scipy >= 1.17 returns a list after a terminal event
+    ts = st[(st >= t_lo) & (st <= t_hi)]
     ts = np.unique(np.r_[t_lo, ts, t_hi])
     if ts.size < 2:
         return None

@@ -107,12 +107,12 @@ def test_stiffness_section_error_and_unwritable_out(tmp_path, capsys):
 
 
 def test_ctrl_c_in_sweep_exit_status_130(monkeypatch, capsys, tmp_path):
-    import gearsim.sweep_config
+    import gearsim.cli.sweep
 
     def interrupted(args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(gearsim.sweep_config, "main_sweep", interrupted)
+    monkeypatch.setattr(gearsim.cli.sweep, "main_sweep", interrupted)
     cfg = tmp_path / "s.toml"
     cfg.write_text("[grid]\nduration = 0.01\n")
     assert main(["sweep", str(cfg), "--store", str(tmp_path / "s")]) == 130

@@ -130,9 +130,21 @@ def test_refcheck_static_start_stays_at_rest(backlash):
     ref = rd.reference_simulate(r)
     z0 = r.initial_state
     dev = np.max(np.abs(ref.states - z0), axis=0)
-    # "to the integration tolerance": at rest the controller grows the step until round-off is
-    # amplified (explicit-stability limit) and caught by the error test, at ~atol level
-    assert np.all(dev <= 100 * 1e-10 * rd.ATOL_SCALE), dev / (1e-10 * rd.ATOL_SCALE)
+    # At rest the only motion is integration error: the controller grows the step until
+    # round-off is amplified (explicit-stability limit) and caught by the error test. Each
+    # accepted step's local error in component i is at most sqrt(16) tol_i (the RMS error
+    # norm over 16 states is <= 1), tol_i = atol_i + rtol |z_i|, and the damped flow does not
+    # amplify it, so the deviation is at most steps * 4 tol_i. DOP853 costs at least 11 fresh
+    # right-hand sides per step, so nfev / 11 bounds the steps (rejected ones included). The
+    # bound follows the step count, which differs between CPUs with the round-off; a drift
+    # that is not integration error (a wrong static state, a force at rest) is orders larger.
+    rtol = 1e-10
+    tol = rtol * rd.ATOL_SCALE + rtol * np.abs(z0)
+    steps = ref.nfev / 11
+    bound = steps * 4.0 * tol
+    assert np.all(dev <= bound), dev / bound
+    # and far below the size of a real motion: one static deflection of the mesh
+    assert np.max(dev[4:8]) < 1e-3 * sysm.motor_torque / pair.pinion.base_radius / K
     assert not ref.events
 
 

@@ -14,29 +14,33 @@ Examples
 
 from __future__ import annotations
 
-from . import datasets, errors, plot, studies
 from ._core import __version__
-from .crack import Crack, CrackGeometry
-from .batch import simulate_many
-from .dynamics import Response, load, simulate
+from .dynamics import PairStiffnessCurve, Response, System, load, simulate, simulate_many
 from .errors import GearsimError
 from .features import Features
-from .gears import Gear, GearPair
 from .signal import (
     Decomposition,
     Indicators,
+    MaxComponent,
     Spectrum,
+    TimeFrequency,
     TimeSynchronousAverage,
     analytic_signal,
+    cwt,
     indicators,
+    istransform,
+    max_component,
     residual,
     spectrum,
+    spwvd,
+    stransform,
     tsa,
 )
-from .system import PairStiffnessCurve, System
-from .timefrequency import MaxComponent, TimeFrequency, cwt, istransform, max_component, spwvd, stransform
-from .sweep import open_sweep, sweep
 from .stiffness import (
+    Crack,
+    CrackGeometry,
+    Gear,
+    GearPair,
     Iso6336Stiffness,
     MeshStiffness,
     PairStiffness,
@@ -44,6 +48,10 @@ from .stiffness import (
     mesh_stiffness,
     pair_stiffness,
 )
+from .sweep import open_sweep, sweep
+
+# The documented modules, importable as attributes (gearsim.plot imports matplotlib lazily).
+from . import datasets, errors, plot, studies, timefrequency
 
 __all__ = [
     "__version__",
@@ -51,6 +59,7 @@ __all__ = [
     "datasets",
     "plot",
     "studies",
+    "timefrequency",
     "GearsimError",
     "Gear",
     "GearPair",

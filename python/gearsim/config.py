@@ -67,10 +67,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
-from .crack import Crack
+from .stiffness.crack import Crack
 from .errors import ConfigError, GearsimError
-from .gears import Gear, GearPair
-from .system import System
+from .stiffness.geometry import Gear, GearPair
+from .dynamics.system import System
 
 __all__ = ["RunConfig", "load_config", "read_toml"]
 

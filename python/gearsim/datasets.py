@@ -11,7 +11,7 @@ from . import _validate as v
 from .errors import ParameterError, ParameterTypeError
 from .features import Features
 from .sweep import sweep
-from .system import System
+from .dynamics.system import System
 
 __all__ = ["crack_severity"]
 

@@ -24,11 +24,12 @@ from .errors import ParameterError
 if TYPE_CHECKING:
     import matplotlib.axes
 
-    from .dynamics import Response
-    from .signal import Decomposition
-    from .stiffness import MeshStiffness, PairStiffness
+    from .dynamics.response import Response
+    from .signal.peaks import MaxComponent
+    from .signal.timefrequency import TimeFrequency
+    from .signal.tsa import Decomposition
+    from .stiffness.mesh import MeshStiffness, PairStiffness
     from .studies import Study
-    from .timefrequency import MaxComponent, TimeFrequency
 
 __all__ = ["plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_response", "plot_spectrum",
            "plot_waterfall", "plot_time_frequency", "plot_max_components", "plot_residual"]
@@ -106,7 +107,7 @@ def plot_crack_family(
 
 def plot_pair_stiffness(p: PairStiffness, ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
     """The nine springs and the pair total against contact position, on a log axis."""
-    from .stiffness import COMPONENTS
+    from .stiffness.mesh import COMPONENTS
 
     ax = _axes(ax)
     s = p.contact_position * 1e3

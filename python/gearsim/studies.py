@@ -27,12 +27,13 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from . import _validate as v
-from .crack import Crack
-from .batch import simulate_many
-from .dynamics import SIGNALS, Response
+from .stiffness.crack import Crack
+from .dynamics.batch import simulate_many
+from .dynamics.response import SIGNALS, Response
 from .errors import ParameterError, ParameterTypeError
-from .signal import Indicators, indicators, spectrum
-from .system import System
+from .signal.indicators import Indicators, indicators
+from .signal.spectrum import spectrum
+from .dynamics.system import System
 
 if TYPE_CHECKING:
     import matplotlib.axes

@@ -7,9 +7,9 @@ import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
-from . import _core
-from . import _validate as v
-from .errors import ParameterError, ParameterTypeError, ValidityWarning
+from .. import _core
+from .. import _validate as v
+from ..errors import ParameterError, ParameterTypeError, ValidityWarning
 
 __all__ = ["Gear", "GearPair"]
 

@@ -6,10 +6,11 @@ import inspect
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from . import _core
-from . import _validate as v
-from .dynamics import Response, _prepare, simulate
-from .errors import GearsimError, ParameterError, ParameterTypeError, SolverError
+from .. import _core
+from .. import _validate as v
+from .response import Response
+from .simulate import _prepare, simulate
+from ..errors import GearsimError, ParameterError, ParameterTypeError, SolverError
 
 __all__ = ["simulate_many"]
 

@@ -7,7 +7,7 @@ directory); no template engine, every value escaped.
 Examples
 --------
 >>> import tempfile, pathlib
->>> from gearsim.report import write_report
+>>> from gearsim.paper.report import write_report
 >>> d = pathlib.Path(tempfile.mkdtemp())
 >>> claim = {"id": "c", "figures": [], "paper": "A < B", "measured": {"a": 1.0}, "reproduced": True, "note": ""}
 >>> write_report(d / "r.html", {"claims": [claim], "settings": {}, "reproduced": 1, "differs": []})
@@ -21,7 +21,7 @@ import html
 from pathlib import Path
 from typing import Any
 
-from ._core import __version__
+from .._core import __version__
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 70rem; margin: 2rem auto; padding: 0 1rem; color: #222; }

@@ -7,12 +7,12 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
-from . import _core
-from . import _validate as v
-from .errors import ParameterError, ParameterTypeError
+from .. import _core
+from .. import _validate as v
+from ..errors import ParameterError
 
 if TYPE_CHECKING:
-    from .gears import GearPair
+    from .geometry import GearPair
 
 __all__ = ["Crack", "CrackGeometry"]
 

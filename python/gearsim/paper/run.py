@@ -18,87 +18,30 @@ Choices (the paper does not give them):
   the paper's Fig. 4 family). The time-frequency transforms analyse its residual signal
   (mesh harmonics and shaft orders removed), where the once-per-revolution shock stands out.
 """
-
 from __future__ import annotations
 
 import json
 import math
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from . import studies
-from .crack import Crack
-from .gears import GearPair
-from .signal import residual
-from .stiffness import iso6336_stiffness, mesh_stiffness
-from .system import System
-from .timefrequency import TimeFrequency, cwt, max_component, spwvd, stransform
+from .. import studies
+from ..dynamics.system import System
+from ..signal.cwt import cwt
+from ..signal.timefrequency import spwvd, stransform
+from ..signal.tsa import residual
+from ..stiffness.crack import Crack
+from ..stiffness.geometry import GearPair
+from ..stiffness.iso6336 import iso6336_stiffness
+from ..stiffness.mesh import mesh_stiffness
+from .claims import DETECTION_Q2, FIG4_Q2, FRICTION, _Run
 
-#: q2 values of the paper's Fig. 4 (m).
-FIG4_Q2 = studies.FIG4_Q2
-#: Stage-2 depth of the crack in the detection figures (m).
-DETECTION_Q2 = 0.8e-3
-#: Friction coefficient of the paper's friction runs (Figs. 7-8).
-FRICTION = 0.06
-
-
-@dataclass
-class Claim:
-    """One statement of the paper, checked.
-
-    Attributes
-    ----------
-    id : str
-    figures : list of str
-        Image files (in the output directory) that show it.
-    paper : str
-        What the paper says.
-    measured : dict
-        The numbers measured here (SI units; names say which).
-    reproduced : bool
-        Whether the measurement supports the statement.
-    note : str
-        How it was measured, and why gearsim differs where it does.
-
-    Examples
-    --------
-    >>> from gearsim.paper import Claim
-    >>> c = Claim("mesh_line", ["fig06.png"], "The mesh line is at 1000 Hz.", {"line_hz": 1000.0}, True)
-    >>> c.reproduced, c.measured["line_hz"]
-    (True, 1000.0)
-    """
-
-    id: str
-    figures: list[str]
-    paper: str
-    measured: dict[str, Any]
-    reproduced: bool
-    note: str = ""
-
-
-@dataclass
-class _Run:
-    out: Path
-    quick: bool
-    log: Callable[[str], None]
-    claims: list[Claim] = field(default_factory=list)
-    step: int = 0
-
-    def stage(self, text: str) -> None:
-        self.step += 1
-        self.log(f"[{self.step}/10] {text}")
-
-    def save(self, fig: Any, name: str) -> str:
-        import matplotlib.pyplot as plt
-
-        fig.savefig(self.out / name, dpi=110)
-        plt.close(fig)
-        return name
+__all__ = ["reproduce"]
 
 
 def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = print) -> dict[str, Any]:
@@ -132,7 +75,7 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     except ImportError:
         raise ImportError("gearsim paper draws figures with matplotlib: pip install 'gearsim[plot]'") from None
     matplotlib.use("Agg")
-    from . import paper_figures as figs
+    from . import figures as figs
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -230,25 +173,3 @@ def _jsonable(x: Any) -> Any:
     if isinstance(x, (float, np.floating)):
         return float(x) if math.isfinite(x) else None
     return x
-
-
-def shock_times(x: np.ndarray, fs: float, *, min_separation: float = 0.01) -> np.ndarray:
-    """Times (s) of the shocks of a residual signal: peaks of |x| picked like
-    :func:`gearsim.max_component` (above half-way between median and maximum,
-    ``min_separation`` apart).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from gearsim.paper import shock_times
-    >>> x = np.zeros(2000); x[[100, 600, 1100, 1600]] = 1.0
-    >>> shock_times(x, 20000.0).tolist()
-    [0.005, 0.03, 0.055, 0.08]
-    """
-    t = np.arange(x.size) / fs
-    tfr = TimeFrequency(t=t, f=np.zeros(1), values=np.abs(np.asarray(x, dtype=float))[None, :], kind="residual",
-                        fs=fs)
-    return max_component(tfr, min_separation=min_separation).peaks
-
-
-__all__ = ["Claim", "reproduce", "shock_times", "FIG4_Q2", "DETECTION_Q2", "FRICTION"]

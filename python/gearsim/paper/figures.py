@@ -11,8 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .paper import DETECTION_Q2, FIG4_Q2, FRICTION, Claim, shock_times
-from .plot import (
+from ..plot import (
     plot_crack_family,
     plot_max_components,
     plot_mesh_stiffness,
@@ -22,25 +21,20 @@ from .plot import (
     plot_time_frequency,
     plot_waterfall,
 )
-from .signal import Spectrum, spectrum
-from .timefrequency import max_component
+from ..signal.peaks import max_component, shock_times
+from ..signal.spectrum import spectrum
+from .claims import (DETECTION_Q2, FIG4_Q2, FRICTION, LINE_OVER_FLOOR, MATERIAL, PERIOD_TOLERANCE, Claim, _increasing,
+                     _on_lines, _Run, harmonic_share, spectral_floor)
 
 if TYPE_CHECKING:
-    from .dynamics import Response
-    from .paper import _Run
-    from .signal import Decomposition
-    from .stiffness import Iso6336Stiffness, MeshStiffness
-    from .studies import Study
-    from .system import GearPair, System
-    from .timefrequency import TimeFrequency
-
-#: A mesh-harmonic line counts as present when it stands this far above the spectral floor.
-LINE_OVER_FLOOR = 100.0
-#: A change counts as material (not round-off or a near tie) above this fraction.
-MATERIAL = 0.01
-#: Tolerance on a measured shock period against one pinion revolution (s): two samples at
-#: the transforms' coarsest hop (5 samples of 50 us).
-PERIOD_TOLERANCE = 0.0005
+    from ..dynamics.response import Response
+    from ..dynamics.system import System
+    from ..signal.timefrequency import TimeFrequency
+    from ..signal.tsa import Decomposition
+    from ..stiffness.geometry import GearPair
+    from ..stiffness.iso6336 import Iso6336Stiffness
+    from ..stiffness.mesh import MeshStiffness
+    from ..studies import Study
 
 
 def _fig(rows: int = 1, height: float = 3.2) -> tuple[Any, Any]:
@@ -48,31 +42,6 @@ def _fig(rows: int = 1, height: float = 3.2) -> tuple[Any, Any]:
 
     fig, axes = plt.subplots(rows, 1, figsize=(7.0, height * rows), layout="constrained", squeeze=False)
     return fig, axes[:, 0]
-
-
-def _on_lines(s: Spectrum, spacing: float) -> np.ndarray:
-    """Bins at whole multiples of ``spacing`` (Hz)."""
-    return np.isclose(np.mod(s.frequency + spacing / 2, spacing) - spacing / 2, 0.0, atol=1e-6)
-
-
-def harmonic_share(s: Spectrum, mesh: float) -> float:
-    """Fraction of the spectral energy (DC excluded) on the mesh-harmonic bins."""
-    power = s.amplitude**2
-    power[0] = 0.0
-    total = power.sum()
-    return float(power[_on_lines(s, mesh)].sum() / total) if total > 0 else 0.0
-
-
-def spectral_floor(s: Spectrum, rotations: tuple[float, ...]) -> float:
-    """Median amplitude of the bins off every shaft order of both gears (Hz)."""
-    off = np.ones(s.frequency.size, dtype=bool)
-    for f in rotations:
-        off &= ~_on_lines(s, f)
-    return float(np.median(s.amplitude[off]))
-
-
-def _increasing(a: np.ndarray) -> bool:
-    return bool(np.all(np.diff(a) > 0))
 
 
 def stiffness(run: _Run, pair: GearPair, healthy: MeshStiffness, family: list[MeshStiffness],

@@ -26,11 +26,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import _core
-from . import _validate as v
-from .errors import ParameterError, ParameterTypeError
+from .. import _core
+from .. import _validate as v
+from ..errors import ParameterError, ParameterTypeError
 from .crack import ROOT_MODELS, Crack, RootModel
-from .gears import GearPair
+from .geometry import GearPair
 
 if TYPE_CHECKING:
     import matplotlib.axes
@@ -38,10 +38,8 @@ if TYPE_CHECKING:
 __all__ = [
     "MeshStiffness",
     "PairStiffness",
-    "Iso6336Stiffness",
     "mesh_stiffness",
     "pair_stiffness",
-    "iso6336_stiffness",
 ]
 
 COMPONENTS = (
@@ -109,7 +107,7 @@ class PairStiffness:
 
     def plot(self, ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
         """Each spring and the total against contact position (log scale)."""
-        from .plot import plot_pair_stiffness
+        from ..plot import plot_pair_stiffness
 
         return plot_pair_stiffness(self, ax=ax)
 
@@ -194,7 +192,7 @@ class MeshStiffness:
 
     def plot(self, ax: matplotlib.axes.Axes | None = None, **kwargs: Any) -> matplotlib.axes.Axes:
         """Total (and per-pair) stiffness against pinion angle; see :func:`gearsim.plot.plot_mesh_stiffness`."""
-        from .plot import plot_mesh_stiffness
+        from ..plot import plot_mesh_stiffness
 
         return plot_mesh_stiffness(self, ax=ax, **kwargs)
 
@@ -290,53 +288,3 @@ def pair_stiffness(
     out = _core.pair_stiffness(pair.pinion, pair.wheel, flat, root_model, crack)
     shaped = {k: a.reshape(s.shape) for k, a in out.items()}
     return PairStiffness(contact_position=s, cracked=crack is not None, **shaped)
-
-
-@dataclass(frozen=True)
-class Iso6336Stiffness:
-    """ISO 6336-1:2006 method B stiffness of a spur pair.
-
-    Attributes
-    ----------
-    c_prime_theoretical, c_prime, c_gamma_alpha : float
-        Theoretical single stiffness, single stiffness and mesh stiffness per unit face width
-        (N/m per m of face width; multiply by 1e-9 for N/(mm um)).
-    single_pair : float
-        c' times the face width: the maximum single-pair stiffness (N/m).
-    mesh : float
-        c_gamma_alpha times the face width: the mean mesh stiffness (N/m).
-    """
-
-    c_prime_theoretical: float
-    c_prime: float
-    c_gamma_alpha: float
-    face_width: float
-
-    @property
-    def single_pair(self) -> float:
-        return self.c_prime * self.face_width
-
-    @property
-    def mesh(self) -> float:
-        return self.c_gamma_alpha * self.face_width
-
-
-def iso6336_stiffness(pair: GearPair) -> Iso6336Stiffness:
-    """ISO 6336-1 (method B) single stiffness c' and mesh stiffness c_gamma_alpha.
-
-    Solid discs (C_M = 0.8, C_R = 1), basic rack dedendum h_fP = h_f* m and pressure angle of
-    the gears (C_B), E correction E / 206 GPa with E = 2 E1 E2 / (E1 + E2), no load correction
-    (F_t K_A / b >= 100 N/mm), c_gamma_alpha = c' (0.75 eps_alpha + 0.25), valid for
-    eps_alpha >= 1.2. Formulas as quoted from ISO 6336-1:2006 in gfsReboucas/Drivetrain and
-    efirvida/python-gearbox, checked against the ISO/TR 6336-30 example there.
-
-    Examples
-    --------
-    >>> import gearsim
-    >>> iso = gearsim.iso6336_stiffness(gearsim.GearPair.paper())
-    >>> round(iso.c_prime * 1e-9, 3), round(iso.mesh / 1e8, 3)
-    (12.205, 3.599)
-    """
-    _check_common(pair, None, "block")
-    out = _core.iso6336(pair.pinion, pair.wheel)
-    return Iso6336Stiffness(face_width=min(pair.pinion.face_width, pair.wheel.face_width), **out)

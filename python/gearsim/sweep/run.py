@@ -1,41 +1,27 @@
-"""Parameter sweeps: many simulations reduced to features in the workers, run locally on the
-Rust thread pool, through any map-like callable, or on a Dask cluster, optionally stored in a
-resumable Zarr directory, and returned as an ``xarray.Dataset`` along ``case``."""
+"""``gearsim.sweep``: run a grid of cases, compute their features in the workers, assemble an
+``xarray.Dataset``, and resume from a Zarr store."""
 
 from __future__ import annotations
 
-import hashlib
-import inspect
-import itertools
 import json
 import math
-import os
 from pathlib import Path
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from . import _validate as v
-from .batch import _run, _with_case
-from .crack import Crack
-from .dynamics import _prepare, simulate
-from .errors import GearsimError, ParameterError, ParameterTypeError, SweepError
-from .features import Features, measure
-from .system import System
+from .. import _validate as v
+from ..dynamics.batch import _with_case
+from ..errors import GearsimError, ParameterError, ParameterTypeError, SweepError
+from ..features import Features
+from ..dynamics.system import System
+
+from .backends import _BatchJob, _in_kernel, _locally, _on_dask, _progress, _run_batch
+from .cases import PARAMETERS, _Case, _cases_of, _cost, _label, _resolve
 
 __all__ = ["sweep", "open_sweep", "PARAMETERS"]
-
-_SYSTEM = tuple(f.name for f in fields(System) if f.name != "pair")
-_CRACK = {"crack_depth": "depth", "crack_angle": "angle", "crack_tooth": "tooth", "crack_gear": "gear",
-          "crack_measured_from": "measured_from"}
-_SIMULATE = ("duration", "fs", "transient", "rtol", "atol", "method", "output", "max_steps")
-_MEASURE = {"transfer_frequency": None, "transfer_damping": 0.05, "noise_level": 0.0, "noise_seed": None}
-#: Every name a sweep case may set.
-PARAMETERS = _SYSTEM + ("pinion_rpm",) + tuple(_CRACK) + _SIMULATE + tuple(_MEASURE)
-_SIM_DEFAULTS = {k: p.default for k, p in inspect.signature(simulate).parameters.items() if k in _SIMULATE}
-_SIM_DEFAULTS["duration"] = 0.1
 
 
 def _xarray() -> Any:
@@ -44,234 +30,6 @@ def _xarray() -> Any:
     except ImportError:
         raise ImportError('gearsim.sweep needs xarray (and dask, zarr for clusters and stores): pip install "gearsim[dask]"') from None
     return xarray
-
-
-@dataclass(frozen=True)
-class _Case:
-    """One resolved case: what to simulate and measure, and the key of its result."""
-
-    index: int
-    parameters: dict[str, Any]
-    simulate: dict[str, Any]
-    measure: dict[str, Any]
-    key: str
-
-    def value(self, name: str) -> Any:
-        """The value ``name`` has in this case, given or default."""
-        if name in self.parameters:
-            return self.parameters[name]
-        system, crack = self.simulate["system"], self.simulate["crack"]
-        if name in _SYSTEM:
-            return getattr(system, name)
-        if name == "pinion_rpm":
-            return system.pinion_rpm
-        if name in _CRACK:
-            return (0.0 if name == "crack_depth" else math.nan) if crack is None else getattr(crack, _CRACK[name])
-        if name in _SIMULATE:
-            return self.simulate.get(name, _SIM_DEFAULTS[name])
-        return self.measure[name]
-
-
-def _scalar(name: str, value: Any) -> Any:
-    if isinstance(value, np.generic):
-        value = value.item()
-    if not isinstance(value, (bool, int, float, str)):
-        raise ParameterTypeError(f"{name} must be a number or a string, got {type(value).__name__} {value!r}")
-    return value
-
-
-def _cases_of(grid_or_cases: Any) -> list[dict[str, Any]]:
-    """A grid (name -> values, Cartesian product; a scalar is one value) or a sequence of
-    dicts, as a list of parameter dicts."""
-    if isinstance(grid_or_cases, Mapping):
-        if not grid_or_cases:
-            raise ParameterError("grid_or_cases = {} is empty: give at least one parameter")
-        axes = {}
-        for name, values in grid_or_cases.items():
-            seq = [values] if isinstance(values, (str, bytes)) or np.ndim(values) == 0 else list(np.asarray(values, dtype=object).ravel())
-            if not seq:
-                raise ParameterError(f"grid_or_cases[{name!r}] = {values!r} is empty: give at least one value")
-            axes[name] = [_scalar(name, x) for x in seq]
-        return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
-    if isinstance(grid_or_cases, (str, bytes)) or not isinstance(grid_or_cases, Iterable):
-        raise ParameterTypeError(f"grid_or_cases must be a dict of values or a sequence of dicts, got {type(grid_or_cases).__name__}")
-    cases = []
-    for i, c in enumerate(grid_or_cases):
-        if not isinstance(c, Mapping):
-            raise ParameterTypeError(f"case {i}: must be a dict of parameters, got {type(c).__name__}")
-        cases.append({k: _scalar(f"case {i}: {k}", x) for k, x in c.items()})
-    if not cases:
-        raise ParameterError("grid_or_cases = [] is empty: give at least one case")
-    return cases
-
-
-def _resolve(base: System, index: int, params: dict[str, Any], features: Features, keep_signals: bool) -> _Case:
-    unknown = [k for k in params if k not in PARAMETERS]
-    if unknown:
-        raise ParameterError(f"{unknown[0]!r} is not a sweep parameter; valid: {', '.join(PARAMETERS)}")
-    changes = {k: x for k, x in params.items() if k in _SYSTEM}
-    if "pinion_rpm" in params:
-        if "pinion_speed" in params:
-            raise ParameterError("pinion_rpm and pinion_speed are both given: give one")
-        changes["pinion_speed"] = v.positive("pinion_rpm", params["pinion_rpm"], "rev/min") * math.pi / 30
-    system = base.replace(**changes) if changes else base  # one validation per case
-    crack = None
-    depth = params.get("crack_depth", 0.0)
-    if v.real("crack_depth", depth, "a crack length >= 0 (m)") != 0:
-        crack = Crack(**{_CRACK[k]: x for k, x in params.items() if k in _CRACK})
-    sim = {k: params[k] for k in _SIMULATE if k in params}
-    sim.setdefault("duration", _SIM_DEFAULTS["duration"])
-    job = _prepare(system, crack=crack, **sim)  # validates every simulate() argument now
-    features.check(job.system, job.fs, job.count)
-    meas = {k: params.get(k, d) for k, d in _MEASURE.items()}
-    for name in ("transfer_frequency", "transfer_damping"):
-        if meas[name] is not None:
-            meas[name] = v.positive(name, meas[name], "Hz" if name == "transfer_frequency" else "dimensionless")
-    if meas["transfer_frequency"] is not None and meas["transfer_frequency"] >= job.fs / 2:
-        raise ParameterError(f"transfer_frequency = {meas['transfer_frequency']} is out of range: below fs/2 = {job.fs / 2} Hz")
-    if v.real("noise_level", meas["noise_level"], "a number >= 0") < 0:
-        raise ParameterError(f"noise_level = {meas['noise_level']} is out of range: a number >= 0")
-    if meas["noise_seed"] is not None:
-        v.integer("noise_seed", meas["noise_seed"], 0)
-    sim_args = {"system": system, "crack": crack, **sim}
-    from . import __version__
-
-    spec = {
-        "system": system.to_dict(),
-        "crack": None if crack is None else {f.name: getattr(crack, f.name) for f in fields(crack)},
-        "simulate": {k: sim.get(k, _SIM_DEFAULTS[k]) for k in _SIMULATE},
-        "measure": meas,
-        "features": features.to_dict(),
-        "keep_signals": keep_signals,
-        "gearsim": __version__,
-    }
-    key = hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()
-    if meas["noise_seed"] is None:  # reproducible noise without a seed: one from the case itself
-        meas["noise_seed"] = int(key[:15], 16)
-    return _Case(index, params, sim_args, meas, key)
-
-
-@dataclass(frozen=True)
-class _BatchJob:
-    """What one worker task runs: plain, picklable data."""
-
-    cases: tuple[_Case, ...]
-    features: Features
-    keep_signals: bool
-    n_threads: int | None
-
-
-def _run_batch(job: _BatchJob) -> list[dict[str, Any]]:
-    """Simulate a batch (one Rust call) and reduce each case to its features; a failed case
-    gives a record with its error instead. Module-level so that Dask and multiprocessing
-    can pickle it."""
-    prepared, records = [], []
-    for c in job.cases:
-        prepared.append(_prepare(**c.simulate))
-    responses = _run(prepared, job.n_threads)
-    for c, r in zip(job.cases, responses):
-        rec: dict[str, Any] = {"key": c.key, "parameters": c.parameters, "error": None, "signal": None, "time": None}
-        try:
-            if isinstance(r, BaseException):
-                raise r
-            x = measure(r.signal(job.features.signal), r.fs, **c.measure)
-            rec["features"] = job.features.compute(r, x)
-            rec["info"] = {"method": r.method, "contact_lost": bool(r.contact_lost), "back_contact": bool(r.back_contact)}
-            if job.keep_signals:
-                rec["signal"], rec["time"] = x, r.t
-        except Exception as e:  # noqa: BLE001 - a user feature may raise anything; the case records it, SweepError reports it
-            rec["error"] = f"{type(e).__name__}: {e}"
-        records.append(rec)
-    return records
-
-
-def _progress(enabled: bool, total: int, initial: int) -> Any:
-    """A tqdm bar when tqdm is installed (shown on a terminal only), else a stand-in."""
-
-    class _Silent:
-        def update(self, n: int) -> None:
-            pass
-
-        def close(self) -> None:
-            pass
-
-    if not enabled:
-        return _Silent()
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return _Silent()
-    return tqdm(total=total, initial=initial, unit="case", desc="gearsim sweep", disable=None)
-
-
-def _in_kernel() -> bool:
-    """Whether this runs in a Jupyter kernel (where Dask's progress bar is a widget)."""
-    try:
-        from distributed.utils import is_kernel
-    except ImportError:
-        return False
-    return bool(is_kernel())
-
-
-def _on_dask(client: Any, jobs: list[_BatchJob], finished: Callable[[list[dict[str, Any]]], None],
-             widget: bool = False) -> None:
-    from distributed import as_completed
-
-    futures = client.map(_run_batch, jobs, pure=False)
-    if widget:
-        from distributed import progress
-
-        progress(futures, notebook=True)  # Dask's widget: displayed, and returns at once
-    try:
-        for future in as_completed(futures):
-            finished(future.result())
-    except BaseException:
-        client.cancel(futures)  # a Ctrl-C or a failed task: stop what is still queued
-        raise
-
-
-def _locally(jobs: list[_BatchJob], threads: int | None, finished: Callable[[list[dict[str, Any]]], None]) -> None:
-    """Batches on ``threads`` Python threads (default ``RAYON_NUM_THREADS`` or one per core),
-    each batch one simulate_many call on one Rust thread: the kernels release the GIL, and
-    the features of one batch are computed while the others simulate."""
-    from concurrent.futures import ThreadPoolExecutor, as_completed
-
-    env = os.environ.get("RAYON_NUM_THREADS", "")
-    k = threads or (int(env) if env.isdigit() and int(env) > 0 else os.cpu_count() or 1)
-    if k == 1 or len(jobs) <= 1:
-        for job in jobs:  # one batch: its cases run in parallel on rayon instead
-            finished(_run_batch(replace(job, n_threads=1 if k == 1 else threads)))
-        return
-    ex = ThreadPoolExecutor(max_workers=min(k, len(jobs)))
-    futures = [ex.submit(_run_batch, replace(job, n_threads=1)) for job in jobs]
-    done: set[Any] = set()
-    try:
-        for future in as_completed(futures):  # store each batch as soon as it is finished
-            done.add(future)
-            finished(future.result())
-    except BaseException:
-        # Ctrl-C (or a failure): drop the batches not started, let the running ones finish
-        # (one batch each) and keep every finished batch before re-raising
-        for future in futures:
-            future.cancel()
-        ex.shutdown(wait=True)
-        for future in futures:
-            if future not in done and future.done() and not future.cancelled() and future.exception() is None:
-                finished(future.result())
-        raise
-    ex.shutdown(wait=True)
-
-
-def _cost(case: _Case) -> float:
-    """Relative cost of a case: the mesh periods it integrates (steps scale with them)."""
-    sim = case.simulate
-    span = sim.get("duration", _SIM_DEFAULTS["duration"]) + sim.get("transient", _SIM_DEFAULTS["transient"])
-    return float(span * sim["system"].mesh_frequency)
-
-
-def _label(case: _Case) -> str:
-    shown = ", ".join(f"{k}={x!r}" for k, x in case.parameters.items())
-    return f"case {case.index} ({shown})" if shown else f"case {case.index}"
 
 
 def sweep(
@@ -400,7 +158,7 @@ def sweep(
         if len(shapes) > 1:
             raise ParameterError("keep_signals needs one duration, fs and transient for every case: "
                                  f"got {len(shapes)} combinations")
-    from ._store import Store
+    from .store import Store
 
     st = Store(store) if store is not None else None
     records = st.read(c.key for c in cases) if st is not None else {}
@@ -506,7 +264,7 @@ def open_sweep(store: str) -> Any:
     2
     """
     xr = _xarray()
-    from ._store import Store
+    from .store import Store
 
     if not (Path(store) / "zarr.json").is_file():
         raise ParameterError(f"store = {str(store)!r} is not a gearsim sweep store (no zarr.json there)")
@@ -523,4 +281,3 @@ def open_sweep(store: str) -> Any:
     cases = [_Stored(i, r["parameters"], {}, {}, r["key"]) for i, r in enumerate(recs)]
     keep = bool(recs) and all(r["signal"] is not None for r in recs)
     return _assemble(xr, cases, {r["key"]: r for r in recs}, None, keep, None)
-

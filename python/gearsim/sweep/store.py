@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 FORMAT = 1
 MANIFEST = "manifest.json"

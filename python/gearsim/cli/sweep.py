@@ -34,8 +34,8 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from . import _validate as v
-from .errors import ConfigError, GearsimError, ParameterTypeError, SweepError
+from .. import _validate as v
+from ..errors import ConfigError, GearsimError, ParameterTypeError, SweepError
 
 _TABLES = ("system", "grid", "cases", "features", "sweep")
 _SWEEP_KEYS = ("batch_size", "keep_signals", "n_threads")
@@ -63,17 +63,17 @@ def load_config(path: Path) -> dict[str, Any]:
     Examples
     --------
     >>> import pathlib, tempfile
-    >>> from gearsim.sweep_config import load_config
+    >>> from gearsim.cli.sweep import load_config
     >>> p = pathlib.Path(tempfile.mkdtemp()) / "sweep.toml"
     >>> _ = p.write_text("[grid]\\ncrack_depth = [0.0, 1e-3]\\nduration = 0.05\\n[sweep]\\nbatch_size = 4\\n")
     >>> kwargs = load_config(p)
     >>> kwargs["grid_or_cases"], kwargs["batch_size"]
     ({'crack_depth': [0.0, 0.001], 'duration': 0.05}, 4)
     """
-    from .features import Features
-    from .system import System
+    from ..features import Features
+    from ..dynamics.system import System
 
-    from .config import read_toml
+    from ..config import read_toml
 
     config = read_toml(path)
     for key in config:
@@ -128,8 +128,8 @@ def load_config(path: Path) -> dict[str, Any]:
 def main_sweep(args: argparse.Namespace) -> int:
     """Run ``gearsim sweep``; returns the exit status (0 done, 1 some cases failed, 2 bad
     input)."""
-    from ._store import Store
-    from .sweep import sweep
+    from ..sweep.store import Store
+    from ..sweep import sweep
 
     def fail(msg: str) -> int:
         print(f"gearsim sweep: {args.config}: {msg}", file=sys.stderr)

@@ -8,13 +8,14 @@ from typing import Any, Literal
 
 import numpy as np
 
-from . import _core
-from . import _validate as v
-from .crack import Crack
-from .errors import ParameterError, ParameterTypeError
-from .gears import GearPair
+from .. import _core
+from .. import _validate as v
+from ..stiffness.crack import Crack
+from ..errors import ParameterError, ParameterTypeError
+from ..stiffness.geometry import GearPair
+from .curve import PairStiffnessCurve
 
-__all__ = ["System", "PairStiffnessCurve"]
+__all__ = ["System"]
 
 _CHOICES = {
     "mesh_damping": ("proportional", "constant", "sqrt"),
@@ -208,7 +209,7 @@ class System:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> System:
         """Inverse of :meth:`to_dict`."""
-        from .gears import Gear
+        from ..stiffness.geometry import Gear
 
         d = dict(d)
         pair = d.pop("pair")
@@ -223,29 +224,3 @@ class System:
             crack.check_tooth(self.pair)
         pieces = _core.pair_stiffness_curve(self.pair.pinion, self.pair.wheel, self, crack)
         return PairStiffnessCurve(tuple((lo, hi, np.asarray(c)) for lo, hi, c in pieces))
-
-
-@dataclass(frozen=True, eq=False)
-class PairStiffnessCurve:
-    """Piecewise Chebyshev interpolant of one pair's stiffness over the path of contact.
-
-    The healthy curve is one piece of degree 40 (it reproduces the quadrature to ~1e-12); a
-    stage-1 crack is split where its limit line leaves the load point (a kink). Positions
-    outside the path are clamped to its ends, as the locked-mode integrator needs.
-    """
-
-    pieces: tuple[tuple[float, float, np.ndarray], ...]
-
-    @property
-    def domain(self) -> tuple[float, float]:
-        return (self.pieces[0][0], self.pieces[-1][1])
-
-    def __call__(self, s: float | np.ndarray) -> np.ndarray:
-        s = np.asarray(np.clip(np.asarray(s, dtype=float), *self.domain))
-        his = np.array([hi for _, hi, _ in self.pieces])
-        piece = np.minimum(np.searchsorted(his, s, side="left"), len(his) - 1)
-        out = np.empty_like(s)
-        for i, (lo, hi, c) in enumerate(self.pieces):
-            m = piece == i
-            out[m] = c[0] if c.size == 1 else np.polynomial.chebyshev.chebval((2 * s[m] - lo - hi) / (hi - lo), c)
-        return out

@@ -12,7 +12,7 @@ Simulate or compute the mesh stiffness of your own gears from a TOML file (forma
     gearsim simulate examples/cracked_pinion.toml --out run.npz
     gearsim stiffness examples/paper_pair.toml --out k.npz
 
-Run a parameter sweep described by a TOML file (see :mod:`gearsim.sweep_config`)::
+Run a parameter sweep described by a TOML file (see :mod:`gearsim.cli.sweep`)::
 
     gearsim sweep sweep.toml --store results/sweep.zarr
 
@@ -39,16 +39,16 @@ def _parser() -> argparse.ArgumentParser:
     stiffness = sub.add_parser("stiffness", help="mesh stiffness of the gear pair of a TOML config, write an .npz")
     stiffness.add_argument("config", type=Path, help="TOML file (see gearsim.config)")
     stiffness.add_argument("--out", type=Path, required=True, help="output .npz (numpy.load)")
-    from .sweep_config import register as register_sweep
+    from .sweep import register as register_sweep
 
     register_sweep(sub)  # gearsim sweep CONFIG.toml --store DIR [--scheduler ADDRESS]
     return parser
 
 
 def _simulate(args: argparse.Namespace) -> None:
-    from .config import load_config
-    from .dynamics import simulate
-    from .errors import ConfigError, ParameterError, ParameterTypeError
+    from ..config import load_config
+    from ..dynamics.simulate import simulate
+    from ..errors import ConfigError, ParameterError, ParameterTypeError
 
     cfg = load_config(args.config)
     if "duration" not in cfg.simulate:
@@ -63,10 +63,10 @@ def _simulate(args: argparse.Namespace) -> None:
 
 
 def _stiffness(args: argparse.Namespace) -> None:
-    from ._npz import save_npz
-    from .config import load_config
-    from .errors import ConfigError, ParameterError, ParameterTypeError
-    from .stiffness import mesh_stiffness
+    from .._npz import save_npz
+    from ..config import load_config
+    from ..errors import ConfigError, ParameterError, ParameterTypeError
+    from ..stiffness.mesh import mesh_stiffness
 
     cfg = load_config(args.config)
     try:
@@ -79,13 +79,13 @@ def _stiffness(args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from .errors import ConfigError, GearsimError
+    from ..errors import ConfigError, GearsimError
 
     try:
         if getattr(args, "func", None) is not None:
             return int(args.func(args))  # gearsim sweep: its own error handling and exit status
         if args.command == "paper":
-            from .paper import reproduce
+            from ..paper import reproduce
 
             reproduce(args.out, quick=args.quick)
         elif args.command == "simulate":

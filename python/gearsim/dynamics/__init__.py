@@ -1,0 +1,13 @@
+"""The 8-DOF dynamic model: its parameters (:class:`System`), the stiffness curve it
+interpolates, :func:`simulate` and :func:`simulate_many`, and the :class:`Response`
+(Rust kernels in ``src/dynamics`` and ``src/ode``)."""
+
+from __future__ import annotations
+
+from .batch import simulate_many
+from .curve import PairStiffnessCurve
+from .response import COORDINATES, SIGNALS, Response, load
+from .simulate import simulate
+from .system import System
+
+__all__ = ["System", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "load", "COORDINATES", "SIGNALS"]

@@ -1,0 +1,25 @@
+"""Signal processing for crack detection: spectrum, analytic signal, time-synchronous
+average, regular/residual/difference signals, gear condition indicators, the SPWVD, CWT and
+S-transform, peak picking, and the measurement chain (transfer path, noise) applied to a
+simulated signal.
+
+Works on any 1-D signal sampled at ``fs`` (Hz); the kernels run in Rust (``src/signal``) with
+the GIL released. Definitions follow Lebold et al. (2000) and the MATLAB Predictive
+Maintenance Toolbox (``tsa``, ``tsaregular``, ``tsaresidual``, ``tsadifference``);
+kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). See
+``docs/signal.md``.
+"""
+
+from __future__ import annotations
+
+from .cwt import cwt
+from .indicators import Indicators, indicators
+from .measurement import band_energies, measure, transfer_path
+from .peaks import MaxComponent, max_component, peak_times, shock_times
+from .spectrum import Spectrum, analytic_signal, spectrum
+from .timefrequency import TimeFrequency, istransform, spwvd, stransform
+from .tsa import Decomposition, TimeSynchronousAverage, residual, tsa
+
+__all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", "tsa", "Decomposition", "residual",
+           "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
+           "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure"]

@@ -1,0 +1,99 @@
+"""Amplitude spectrum and analytic signal (Rust kernels in ``src/signal``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .. import _core
+from .. import _validate as v
+from ._args import _frequencies, _signal
+
+if TYPE_CHECKING:
+    import matplotlib.axes
+
+__all__ = ["Spectrum", "spectrum", "analytic_signal", "WINDOWS"]
+
+WINDOWS = ("hann", "hamming", "flattop", "rectangular")
+
+
+@dataclass(frozen=True, eq=False)
+class Spectrum:
+    """Single-sided amplitude spectrum: ``amplitude[k]`` at ``frequency[k]`` (Hz), in the unit of
+    the signal; a sine of amplitude A on an exact bin reads A."""
+
+    frequency: np.ndarray
+    amplitude: np.ndarray
+    fs: float
+    window: str
+
+    def at(self, f: float) -> float:
+        """Amplitude of the bin nearest to ``f`` (Hz)."""
+        return float(self.amplitude[int(np.argmin(np.abs(self.frequency - f)))])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"frequency": self.frequency, "amplitude": self.amplitude, "fs": self.fs, "window": self.window}
+
+    def plot(self, ax: matplotlib.axes.Axes | None = None, **kwargs: Any) -> matplotlib.axes.Axes:
+        """Amplitude against frequency (markers: ``mesh_frequency=``, ``sideband_spacing=``)."""
+        from ..plot import _axes
+
+        ax = _axes(ax)
+        ax.plot(self.frequency, self.amplitude, lw=0.8)
+        mesh = kwargs.get("mesh_frequency")
+        if mesh:
+            for k in range(1, int(self.frequency[-1] // mesh) + 1):
+                ax.axvline(k * mesh, color="C3", lw=0.6, ls=":")
+        ax.set_xlabel("frequency (Hz)")
+        ax.set_ylabel("amplitude")
+        ax.set_xlim(0, self.frequency[-1])
+        ax.grid(alpha=0.3)
+        return ax
+
+
+def spectrum(x: np.ndarray, fs: float, *, window: str = "hann", detrend: bool = True) -> Spectrum:
+    """Single-sided amplitude spectrum of a real signal.
+
+    Parameters
+    ----------
+    x : array_like
+        Real signal.
+    fs : float
+        Sampling frequency (Hz).
+    window : {"hann", "hamming", "flattop", "rectangular"}
+        Periodic window, amplitude-corrected (divided by its sum), so a sine of amplitude A on
+        an exact bin reads A; "flattop" reads A within 0.2 % (0.01 dB) between bins too.
+    detrend : bool
+        Remove the mean first.
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> t = np.arange(2000) / 20000.0
+    >>> s = gearsim.spectrum(3.0 * np.sin(2 * np.pi * 1000.0 * t), 20000.0)
+    >>> round(s.at(1000.0), 12)
+    3.0
+    """
+    x = _signal(x)
+    fs, _ = _frequencies(fs)
+    v.choice("window", window, WINDOWS)
+    if not isinstance(detrend, bool):
+        raise v.ParameterTypeError(f"detrend must be a bool, got {detrend!r}")
+    f, a = _core.amplitude_spectrum(x, fs, window, detrend)
+    return Spectrum(frequency=f, amplitude=a, fs=fs, window=window)
+
+
+def analytic_signal(x: np.ndarray) -> np.ndarray:
+    """Analytic signal x + i H[x], the ``scipy.signal.hilbert`` convention (FFT, doubled
+    positive bins, zeroed negative bins).
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> z = gearsim.analytic_signal(np.cos(2 * np.pi * np.arange(64) / 16))
+    >>> bool(np.allclose(np.abs(z), 1.0))
+    True
+    """
+    return _core.analytic_signal(_signal(x))

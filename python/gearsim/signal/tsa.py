@@ -1,0 +1,141 @@
+"""Time-synchronous average and the regular, residual and difference signals of a record
+(Lebold et al. 2000; MATLAB ``tsa``, ``tsaregular``, ``tsaresidual``, ``tsadifference``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .. import _core
+from .. import _validate as v
+from ..errors import ParameterError
+from ._args import _frequencies, _one_revolution, _signal
+
+if TYPE_CHECKING:
+    pass
+
+__all__ = ["TimeSynchronousAverage", "tsa", "Decomposition", "residual"]
+
+
+@dataclass(frozen=True, eq=False)
+class TimeSynchronousAverage:
+    """One revolution averaged over ``revolutions`` complete revolutions.
+
+    ``angle`` is the shaft angle of each point (rad); ``resampled`` says whether the record had
+    to be interpolated (fs / rotation frequency not a whole number of samples)."""
+
+    average: np.ndarray
+    revolutions: int
+    resampled: bool
+    rotation_frequency: float
+
+    @property
+    def angle(self) -> np.ndarray:
+        return 2 * np.pi * np.arange(self.average.size) / self.average.size
+
+    @property
+    def t(self) -> np.ndarray:
+        """Time within the revolution (s)."""
+        return self.angle / (2 * np.pi * self.rotation_frequency)
+
+
+def tsa(x: np.ndarray, fs: float, rotation_frequency: float) -> TimeSynchronousAverage:
+    """Time-synchronous average over the complete revolutions of a constant-speed record.
+
+    When a revolution is not a whole number of samples, every revolution is resampled onto
+    ceil(fs / rotation_frequency) points by cubic (Catmull-Rom) interpolation.
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> x = np.sin(2 * np.pi * 40.0 * np.arange(20000) / 20000.0) + np.random.default_rng(0).normal(size=20000)
+    >>> a = gearsim.tsa(x, 20000.0, 40.0)
+    >>> a.average.shape, a.revolutions
+    ((500,), 40)
+    """
+    x = _signal(x)
+    fs, f = _frequencies(fs, rotation_frequency=rotation_frequency)
+    if f["rotation_frequency"] >= fs / 4:
+        raise ParameterError(f"rotation_frequency = {rotation_frequency} is out of range: below fs/4 = {fs / 4} Hz")
+    _one_revolution(x, fs, f["rotation_frequency"])
+    avg, m, resampled = _core.tsa(x, fs, f["rotation_frequency"])
+    return TimeSynchronousAverage(avg, m, resampled, f["rotation_frequency"])
+
+
+@dataclass(frozen=True, eq=False)
+class Decomposition:
+    """Regular, residual and difference signals of the whole revolutions of a record.
+
+    regular
+        Mean, the first ``shaft_harmonics`` shaft orders and the mesh harmonics.
+    residual
+        x - regular: the paper's residual (Fig. 12), where a cracked tooth's once-per-revolution
+        shock stands out.
+    difference
+        residual minus the first ``sidebands`` shaft-order sidebands of every mesh harmonic: the
+        input of FM4, M6A and M8A.
+    """
+
+    regular: np.ndarray
+    residual: np.ndarray
+    difference: np.ndarray
+    revolutions: int
+    fs: float
+
+    @property
+    def t(self) -> np.ndarray:
+        return np.arange(self.residual.size) / self.fs
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"regular": self.regular, "residual": self.residual, "difference": self.difference,
+                "revolutions": self.revolutions, "fs": self.fs}
+
+
+def residual(
+    x: np.ndarray,
+    fs: float,
+    mesh_frequency: float,
+    rotation_frequency: float,
+    *,
+    harmonics: int | None = None,
+    shaft_harmonics: int = 3,
+    sidebands: int = 1,
+) -> Decomposition:
+    """Split a record into regular, residual and difference signals (Lebold et al. 2000).
+
+    Works on the complete revolutions at the start of ``x`` (fs / rotation_frequency must be a
+    whole number of samples: 500 for gearsim's pinion at 40 Hz and 20 kHz), so every removed
+    line sits exactly on an FFT bin.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal.
+    fs, mesh_frequency, rotation_frequency : float
+        Hz; the mesh frequency must be a whole multiple of the rotation frequency (the tooth
+        count of the gear under test).
+    harmonics : int, optional
+        Mesh harmonics removed; default every one below fs/2.
+    shaft_harmonics : int
+        Shaft orders removed with the regular signal (default 3).
+    sidebands : int
+        Sideband orders on each side of each mesh harmonic removed from the difference signal.
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> t = np.arange(2000) / 20000.0
+    >>> x = np.sin(2 * np.pi * 1000 * t) + 0.1 * np.sin(2 * np.pi * 1040 * t) + 0.01 * np.sin(2 * np.pi * 3520 * t)
+    >>> d = gearsim.residual(x, 20000.0, 1000.0, 40.0)
+    >>> round(float(np.abs(d.difference).max()), 4)  # only the 3520 Hz line is left
+    0.01
+    """
+    x = _signal(x)
+    fs, f = _frequencies(fs, mesh_frequency=mesh_frequency, rotation_frequency=rotation_frequency)
+    _one_revolution(x, fs, f["rotation_frequency"])
+    h = 0 if harmonics is None else v.integer("harmonics", harmonics, 1)
+    out = _core.decompose(x, fs, f["mesh_frequency"], f["rotation_frequency"], h,
+                          v.integer("shaft_harmonics", shaft_harmonics, 0), v.integer("sidebands", sidebands, 0))
+    return Decomposition(fs=fs, **out)

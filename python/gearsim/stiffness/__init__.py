@@ -1,0 +1,12 @@
+"""Mesh stiffness of a spur pair: gear geometry, the tooth-root crack, the potential-energy
+mesh stiffness and the ISO 6336-1 estimate (Rust kernels in ``src/stiffness``)."""
+
+from __future__ import annotations
+
+from .crack import Crack, CrackGeometry
+from .geometry import Gear, GearPair
+from .iso6336 import Iso6336Stiffness, iso6336_stiffness
+from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
+
+__all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "MeshStiffness", "PairStiffness", "mesh_stiffness",
+           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness"]
