@@ -1,6 +1,6 @@
 """Independent SciPy reference for gearsim's 8-DOF spur-gear dynamics.
 
-Written from /work/shared/spec/dynamics.md (sections 1-7, 10.6, 11) and the equations fixed in
+Written from the model of docs/dynamics.md (sections 1-10, 14) and docs/integrator.md (5-7, 10) and the equations fixed in
 the test brief, without looking at gearsim's dynamics source. Pure Python floats in the
 right-hand side, ``scipy.integrate.solve_ivp(method="DOP853")`` segment by segment.
 
@@ -37,7 +37,7 @@ Entry points
 with these fields) and returns a :class:`ReferenceResult` with ``states`` (n, 16) and
 ``accelerations`` (n, 8) at ``response.t``. ``reference_simulate_inputs`` takes the same
 inputs as keywords. ``static_state``, ``mean_pair_stiffness``, ``balanced_load_torque`` and
-``standin_system`` support self-checks without gearsim's dynamics (spec section 7).
+``standin_system`` support self-checks without gearsim's dynamics (docs/dynamics.md §10).
 """
 from __future__ import annotations
 
@@ -550,7 +550,7 @@ def reference_simulate_inputs(*, system, t, initial_state, load_torque, mean_mes
                            min_gap_margin=margin, n_grazes=n_grazes, params=p)
 
 
-# ----------------------------------------------------------------------------- spec section 7 helpers
+# ----------------------------------------------------------------------------- static start helpers (docs/dynamics.md §10)
 def mean_pair_stiffness(system, crack=None, n=20001):
     """Kbar = (1/p_b) int_{s_A}^{s_D} k(s) ds (healthy curve unless a crack is given)."""
     pair = system.pair
@@ -560,7 +560,7 @@ def mean_pair_stiffness(system, crack=None, n=20001):
 
 
 def friction_torque_loss(system, n=20001):
-    """Quasi-static Delta T_f = mu (1 + rho) <sum_i |N_i| |s_i - s_P|> (spec section 4)."""
+    """Quasi-static Delta T_f = mu (1 + rho) <sum_i |N_i| |s_i - s_P|> (docs/dynamics.md §6)."""
     pair = system.pair
     mu = float(system.friction_coefficient)
     if mu == 0.0:
@@ -596,7 +596,7 @@ def balanced_load_torque(system):
 
 
 def static_state(system, mean_mesh_stiffness, load_torque):
-    """Static start of spec section 7, literally: frictionless equilibrium with Kbar, and
+    """Static start of docs/dynamics.md §10, literally: frictionless equilibrium with Kbar, and
     phi_l0 = phi_g0 - T_l / k_c2 with the given (balanced, friction-corrected) load torque.
 
     With friction this twist differs from the frictionless R_bg N0 / k_c2 by
@@ -620,7 +620,7 @@ def static_state(system, mean_mesh_stiffness, load_torque):
 
 # ----------------------------------------------------------------------------- stand-ins
 class StandInSystem(SimpleNamespace):
-    """Duck-typed stand-in for gearsim.System (paper defaults of spec section 8).
+    """Duck-typed stand-in for gearsim.System (paper defaults of docs/dynamics.md §11).
 
     ``curve`` (optional): a callable k(s) used for every pair (healthy and cracked), e.g. a
     constant-total trapezoid; otherwise the potential-energy pair stiffness of gearsim's

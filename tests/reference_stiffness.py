@@ -1,10 +1,10 @@
 """Independent reference for the potential-energy TVMS of a spur gear pair.
 
 Pure numpy/scipy (adaptive ``scipy.integrate.quad``), written from
-/work/shared/spec/stiffness.md sections 1-3 and 4.1 without looking at gearsim.
+the equations of docs/geometry.md, docs/stiffness.md and docs/crack.md and the papers they cite, without looking at gearsim.
 Interface in SI units (m, Pa, N/m); the internals are unit-agnostic.
 
-Model (see the spec for the derivations):
+Model (derivations in docs/stiffness.md):
 * tooth = variable-section cantilever, section t(y) at centre-line height y,
   1/kb = int (r_b - y cos a1)^2/(E I) dy, 1/ks = int 1.2 cos^2 a1/(G A) dy,
   1/ka = int sin^2 a1/(E A) dy, I = t^3 L/12, A = t L, from load point to clamp;
@@ -25,7 +25,7 @@ QUAD = dict(epsabs=0.0, epsrel=1e-12, limit=200)
 COMPONENTS = ("kb", "ks", "ka")
 KEYS = ("kh",) + tuple(f"{k}_{g}" for g in ("pinion", "wheel") for k in COMPONENTS + ("kf",)) + ("total",)
 
-# Sainsot, Velex & Duverger 2004 coefficients (spec 2.5): X -> (A, B, C, D, E, F)
+# Sainsot, Velex & Duverger 2004 coefficients (docs/stiffness.md §5): X -> (A, B, C, D, E, F)
 SAINSOT = {
     "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
     "M": (60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086),

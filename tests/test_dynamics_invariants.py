@@ -1,4 +1,4 @@
-"""Invariants of the 8-DOF model that hold whatever the integrator (dynamics spec 10.6)."""
+"""Invariants of the 8-DOF model that hold whatever the integrator (docs/dynamics.md §14)."""
 
 import numpy as np
 import pytest
@@ -17,7 +17,7 @@ def amplitude_spectrum(x, fs):
 
 def energy(r, s):
     """E = kinetic + bearing + coupling + mesh potential - work of the constant torques
-    (dynamics spec 10.6 item 2), valid without damping and friction at constant stiffness."""
+    (docs/dynamics.md §14 item 2), valid without damping and friction at constant stiffness."""
     z = r.states
     inertia = np.array([s.motor_inertia, s.pinion_inertia, s.wheel_inertia, s.load_inertia,
                         s.pinion_mass, s.pinion_mass, s.wheel_mass, s.wheel_mass])
@@ -148,7 +148,7 @@ def test_tvms_at_samples_matches_the_stiffness_engine():
     (0.06, dict(rms=608.6, kurtosis=15.1, a1=224.0, a2=235.0, a3=208.6, x_rms=129.4, ax1=7.5, ax2=13.5, ax3=16.6)),
 ])
 def test_regression_anchors_of_the_rectangular_model(mu, anchors):
-    # dynamics spec 10.4: rectangular TVMS (2.3e8 N/m per pair), 20 N m, balanced load,
+    # docs/dynamics.md §13: rectangular TVMS (2.3e8 N/m per pair), 20 N m, balanced load,
     # window 0.05-0.20 s, computed there with fixed-step RK4 (h = 1 us), which steps over the
     # stiffness jumps with O(h) error; 2.5 % covers that, a wrong sign or arm fails by far.
     s = PAPER.replace(tvms="rectangular", friction_coefficient=mu)
@@ -169,7 +169,7 @@ def test_regression_anchors_of_the_rectangular_model(mu, anchors):
 
 
 def test_static_transmission_error_level():
-    # dynamics spec 10.3: mean deflection W <1/K> ~ 2.5 um at 20 N m for the rectangular model
+    # docs/dynamics.md §13: mean deflection W <1/K> ~ 2.5 um at 20 N m for the rectangular model
     r = gearsim.simulate(PAPER.replace(tvms="rectangular"), duration=HUNT, transient=0.05)
     assert r.dte.mean() == pytest.approx(2.50e-6, rel=0.02)
     assert np.ptp(r.dte) == pytest.approx(1.94e-6, rel=0.05)
@@ -220,7 +220,7 @@ def test_viscous_load_settles_slow_by_the_friction_loss():
     mu = 0.06
     balanced = gearsim.simulate(PAPER, duration=0.001, friction=mu)
     loss = PAPER.motor_torque - balanced.load_torque * PAPER.pair.pinion.teeth / PAPER.pair.wheel.teeth
-    assert loss == pytest.approx(0.193, rel=0.05)  # dynamics spec 4: 0.193 N m for the rectangular model
+    assert loss == pytest.approx(0.193, rel=0.05)  # docs/dynamics.md §9: 0.193 N m for the rectangular model
     r = gearsim.simulate(PAPER.replace(load="viscous"), duration=0.1, transient=0.6, friction=mu)
     omega_g = PAPER.pinion_speed * PAPER.pair.pinion.teeth / PAPER.pair.wheel.teeth
     # equilibrium of T_l0 (1 + phi_l'/Omega_g) = (T_m - Delta T_f) Z2/Z1

@@ -6,7 +6,7 @@ Two groups:
   duck-typed stand-ins for gearsim.System / Response and gearsim's stiffness API), so they run
   without gearsim's dynamics: mode logic, x = 0 without friction, energy conservation,
   static rest, backlash shift, right-hand limit at breakpoints, tolerance convergence, friction
-  scaling and power (spec section 10.6).
+  scaling and power (docs/dynamics.md §14).
 * ``test_gearsim_*``: gearsim.simulate against the reference at sample level over 0.2 s:
   max |gearsim - reference| <= 1e-6 * ptp(reference) per state and acceleration column
   (columns with zero range must be exactly 0 in gearsim).
@@ -29,7 +29,7 @@ DURATION = 0.2
 
 # ============================================================================ reference self-checks
 def _energy(sysm, K, load_torque, z):
-    """E_phi of spec 10.6 (2) for constant K, frictionless, undamped; z is (n, 16)."""
+    """E_phi of docs/dynamics.md §14 (2) for constant K, frictionless, undamped; z is (n, 16)."""
     pair = sysm.pair
     Rbp, Rbg, b = pair.pinion.base_radius, pair.wheel.base_radius, sysm.backlash
     pm, pp, pg, pl, xp, yp, xg, yg = z[:, :8].T
@@ -90,7 +90,7 @@ def test_refcheck_x_zero_without_friction():
 
 @pytest.mark.parametrize("backlash", [0.0, 1e-6])
 def test_refcheck_energy_conserved(backlash):
-    """Spec 10.6 (2): undamped, frictionless, constant K, balanced torques conserve E_phi.
+    """docs/dynamics.md §14 (2): undamped, frictionless, constant K, balanced torques conserve E_phi.
 
     With b = 1e-6 m and a low torque the kick makes the teeth separate (events), and E still
     holds because the dead-zone potential is C1.
@@ -121,7 +121,7 @@ def test_refcheck_energy_conserved(backlash):
 
 @pytest.mark.parametrize("backlash", [0.0, 10e-6])
 def test_refcheck_static_start_stays_at_rest(backlash):
-    """Spec 10.6 (4): constant K, Kbar = K, balanced load, static start => no motion."""
+    """docs/dynamics.md §14 (4): constant K, Kbar = K, balanced load, static start => no motion."""
     pair = gearsim.GearPair.paper()
     K = 3.8e8
     sysm = rd.standin_system(curve=rd.constant_total_curve(pair, K), backlash=backlash)
@@ -149,7 +149,7 @@ def test_refcheck_static_start_stays_at_rest(backlash):
 
 
 def test_refcheck_backlash_without_separation_shifts_dte():
-    """Spec 10.6 (6): b > 0 without separation => u(b) = u(0) + b, other states identical."""
+    """docs/dynamics.md §14 (6): b > 0 without separation => u(b) = u(0) + b, other states identical."""
     s0 = rd.standin_system()
     sb = rd.standin_system(backlash=10e-6)
     r0 = rd.standin_response(s0, duration=0.01)
@@ -222,7 +222,7 @@ def test_refcheck_tolerance_convergence():
 
 
 def test_refcheck_friction_linear_in_mu_and_dissipative():
-    """Spec 10.6 (3), (5): x amplitude ~ mu at small mu; mean friction power >= 0."""
+    """docs/dynamics.md §14 (3), (5): x amplitude ~ mu at small mu; mean friction power >= 0."""
     out = {}
     for mu in (0.01, 0.02):
         sysm = rd.standin_system(friction_coefficient=mu)
@@ -237,7 +237,7 @@ def test_refcheck_friction_linear_in_mu_and_dissipative():
     phase = (p.V * ref.t / p.pb) % 1.0
     away = np.abs(phase - p.fP % 1.0) > 0.02
     assert np.all(ref.friction_power[away] >= 0.0)
-    # friction moments: the inertia-weighted speed decelerates at Delta T_f / I_tot (spec 7)
+    # friction moments: the inertia-weighted speed decelerates at Delta T_f / I_tot (docs/dynamics.md §9)
     # unless the load is balanced, T_l = (T_m - Delta T_f) R_bg / R_bp
     sysm = ref.params
     I_tot = sysm.Im + sysm.Ip + (sysm.Ig + sysm.Il) * (sysm.Rbp / sysm.Rbg) ** 2
@@ -267,7 +267,7 @@ CASES = {
     "cracked_pinion": lambda: (_paper(), {"crack": gearsim.Crack(1.5e-3)}),
     "friction": lambda: (_paper(), {"friction": 0.06}),
     "rectangular": lambda: (dataclasses.replace(_paper(), tvms="rectangular"), {}),
-    # b > 0 at the paper operating point: the teeth never separate (spec 10.6 (6))
+    # b > 0 at the paper operating point: the teeth never separate (docs/dynamics.md §4, §14 (6))
     "backlash_no_separation": lambda: (_paper(), {"backlash": 10e-6}),
     # Separation needs a resonance: the model is positively homogeneous in the torque (states,
     # initial state and load all scale with T_m), so a low torque alone never separates. Near the
@@ -386,7 +386,7 @@ def test_gearsim_mesh_signals_match_reference(case):
 
 @pytest.mark.parametrize("case", ["healthy", "friction", "backlash_separating"])
 def test_gearsim_inputs_consistent_with_spec(case):
-    """Kbar, balanced load torque and static initial state against spec sections 3-4, 7."""
+    """Kbar, balanced load torque and static initial state against docs/dynamics.md §5-6, §10."""
     r, _, _ = _run(case)
     sysm = r.system
     kbar = rd.mean_pair_stiffness(sysm)

@@ -19,7 +19,7 @@ def textbook_contact_ratio(z1, z2, m, alpha, ha=1.0):
 
 
 def test_paper_contact_ratio(paper_pair):
-    # stiffness spec section 1: 1.6326 (the paper prints 1.63)
+    # docs/geometry.md §4: 1.6326 (the paper prints 1.63)
     assert paper_pair.contact_ratio == pytest.approx(1.6326, abs=1e-4)
 
 
@@ -45,7 +45,7 @@ def test_paper_radii(paper_pair):
     p, w = paper_pair.pinion, paper_pair.wheel
     assert (p.pitch_radius, p.tip_radius, p.root_radius) == pytest.approx((25e-3, 27e-3, 22.5e-3), rel=1e-12)
     assert p.base_radius == pytest.approx(25e-3 * math.cos(math.radians(20)), rel=1e-12)
-    # alpha2 = pi/(2Z) + inv(20 deg): spec section 1 gives 0.077736 and 0.067264 rad
+    # alpha2 = pi/(2Z) + inv(20 deg): docs/geometry.md §5 gives 0.077736 and 0.067264 rad
     assert p.half_base_angle == pytest.approx(0.077736, abs=1e-6)
     assert w.half_base_angle == pytest.approx(0.067264, abs=1e-6)
     assert paper_pair.centre_distance == pytest.approx(55e-3, rel=1e-12)

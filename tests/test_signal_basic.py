@@ -1,5 +1,5 @@
 """Spectrum, analytic signal, TSA, residual/difference and indicators against numpy/scipy
-and hand computations (signal spec 2, 8)."""
+and hand computations (docs/signal.md §2-5)."""
 
 import numpy as np
 import pytest
@@ -114,7 +114,7 @@ def test_indicators_against_hand_computations():
 
 
 def test_gaussian_values():
-    # Pearson moments of Gaussian noise: kurtosis 3, M6A 15, M8A 105 (signal spec 8.2)
+    # Pearson moments of Gaussian noise: kurtosis 3, M6A 15, M8A 105 (docs/signal.md §5)
     x = RNG.normal(size=2_000_000)
     ci = gearsim.indicators(x, FS, FM, FR)
     assert ci.kurtosis == pytest.approx(3.0, abs=0.02)

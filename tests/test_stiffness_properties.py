@@ -27,19 +27,19 @@ def test_healthy_stiffness_positive_and_periodic(name):
 
 
 def test_paper_pair_against_iso6336(paper_pair):
-    # stiffness spec 3.1/4.1 acceptance band: mean within 10 % of c_gamma_alpha b, the maximum
+    # docs/stiffness.md §9 acceptance band: mean within 10 % of c_gamma_alpha b, the maximum
     # single-pair stiffness within 10 % of c' b. The potential-energy model lands at +5.8 %
     # and +7.0 %; a missing spring (e.g. without kf: +131 %) or a unit slip fails by far.
     iso = gearsim.iso6336_stiffness(paper_pair)
     k = gearsim.mesh_stiffness(paper_pair, points_per_mesh=1000)
-    assert iso.mesh == pytest.approx(3.599e8, rel=1e-3)  # spec table, E = 200 GPa
+    assert iso.mesh == pytest.approx(3.599e8, rel=1e-3)  # docs/stiffness.md §9, E = 200 GPa
     assert iso.single_pair == pytest.approx(2.441e8, rel=1e-3)
     assert abs(k.mean / iso.mesh - 1) < 0.10
     assert abs(k.per_pair.max() / iso.single_pair - 1) < 0.10
 
 
 def test_paper_reference_numbers(paper_pair):
-    # stiffness spec 2.8 (computed with the spec's equations): min 2.565e8, max 4.576e8,
+    # docs/stiffness.md §8 (computed with the model's equations): min 2.565e8, max 4.576e8,
     # mean 3.808e8 N/m; Tian's base-circle clamp gives mean 4.518e8. Printed to 4 digits.
     k = gearsim.mesh_stiffness(paper_pair, points_per_mesh=2000)
     assert (k.min, k.max, k.mean) == pytest.approx((2.565e8, 4.576e8, 3.808e8), rel=1e-3)
@@ -133,7 +133,7 @@ def test_stage2_covers_the_papers_range(paper_pair):
 
 
 def test_crack_geometry_of_the_paper_pinion(paper_pair):
-    # spec 3.1: h_c = r_b sin(alpha2) = 1.8244 mm; q1max = 2.580 mm at 45 deg, 1.941 mm at 70 deg
+    # docs/crack.md §1: h_c = r_b sin(alpha2) = 1.8244 mm; q1max = 2.580 mm at 45 deg, 1.941 mm at 70 deg
     g = gearsim.Crack(1e-3).resolve(paper_pair)
     assert g.h_c == pytest.approx(1.8244e-3, abs=1e-7)
     assert g.q1_max == pytest.approx(2.580e-3, abs=1e-6)
@@ -159,7 +159,7 @@ def test_zero_depth_crack_is_nearly_healthy(paper_pair):
     [(0.5, -0.7, -2.7, -7.1), (1.0, -1.7, -6.5, -17.8), (1.5, -2.9, -11.6, -31.2), (2.5, -7.5, -28.6, -62.6)],
 )
 def test_stage1_drops_match_the_spec_table(paper_pair, q1_mm, entry, mid, exit_):
-    # stiffness spec 3.6 (v = 45 deg), printed to 0.1 %: covers Case A (entry, mid) and Case B (exit)
+    # docs/crack.md §7 (v = 45 deg), printed to 0.1 %: covers Case A (entry, mid) and Case B (exit)
     s = [paper_pair.contact_start, 0.5 * (paper_pair.contact_start + paper_pair.contact_end), paper_pair.contact_end]
     h = gearsim.pair_stiffness(paper_pair, s).total
     c = gearsim.pair_stiffness(paper_pair, s, crack=gearsim.Crack(q1_mm * 1e-3)).total

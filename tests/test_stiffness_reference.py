@@ -1,9 +1,9 @@
 """gearsim TVMS vs the independent quad reference (tests/reference_stiffness.py).
 
-Part 1 checks the reference itself against the numbers of /work/shared/spec/stiffness.md
+Part 1 checks the reference itself against the reference numbers of docs/geometry.md, docs/stiffness.md and docs/crack.md
 (runs without gearsim). Part 2 compares gearsim with the reference at rtol = 1e-6: both
 evaluate the same closed model, the reference with adaptive quad at epsrel = 1e-12, so
-1e-6 leaves room only for gearsim's quadrature error (spec 2.6 promises < 1e-6).
+1e-6 leaves room only for gearsim's quadrature error (docs/stiffness.md §7: < 1e-6).
 """
 import math
 import os
@@ -29,7 +29,7 @@ _g2235 = dict(module=2.5 * MM, face_width=20 * MM, pressure_angle=math.radians(2
 _g6262 = dict(teeth=62, module=2 * MM, face_width=20 * MM, bore_radius=17.5 * MM,
               youngs_modulus=2.06e11)
 GEAR_SETS = {
-    # spec 1 paper set, both gears root below base circle (block model)
+    # the paper set (docs/geometry.md §1), both gears root below base circle (block model)
     "paper_25_30": (dict(teeth=25, **_paper), dict(teeth=30, **_paper)),
     # Tian/Wu benchmark; Z2 = 48 >= 42 -> root-circle clamp; bores keep h_f = r_f/r_int
     # within the Sainsot fit (no ValidityWarning)
@@ -42,7 +42,7 @@ GEAR_SETS = {
     # 25 deg pressure angle; wheel root above base circle (Z2 = 35 > 26.7)
     "alpha25_22_35": (dict(teeth=22, bore_radius=10 * MM, **_g2235),
                       dict(teeth=35, bore_radius=17 * MM, **_g2235)),
-    # ROSS test set (spec 4.2): both gears Z >= 42
+    # ROSS test set (docs/stiffness.md §10): both gears Z >= 42
     "ross_62_62": (_g6262, _g6262),
 }
 SET_IDS = list(GEAR_SETS)
@@ -89,11 +89,11 @@ def assert_same_gears(got_pair, expected_pair):
 
 
 def assert_printed(value, printed):
-    """value agrees with a spec number to the digits printed (half a unit of the last digit)."""
+    """value agrees with a published reference number to the digits printed (half a unit of the last digit)."""
     mant, _, exp = printed.lower().partition("e")
     decimals, exp = len(mant.partition(".")[2]), int(exp or 0)
     half_unit = 0.5 * 10.0 ** (exp - decimals) * (1 + 1e-9)
-    assert abs(value - float(printed)) <= half_unit, f"{value!r} vs spec {printed}"
+    assert abs(value - float(printed)) <= half_unit, f"{value!r} vs printed {printed}"
 
 
 def assert_printed_all(values, printed):
@@ -106,15 +106,15 @@ def test_ref_paper_geometry():
     g1, g2 = ref.paper_set()
     s0, s1 = ref.contact_limits(g1, g2)
     assert_printed(ref.contact_ratio(g1, g2), "1.6326")
-    assert_printed(s0 / g1["rb"], "0.1561836")  # tan alpha_s1, spec 2.2
-    assert_printed(s1 / g1["rb"], "0.566496")  # spec prints 0.566493: slip, sqrt(27^2-r_b^2)/r_b
+    assert_printed(s0 / g1["rb"], "0.1561836")  # tan alpha_s1, docs/geometry.md §5
+    assert_printed(s1 / g1["rb"], "0.566496")  # 0.566493 in a hand table is a slip: sqrt(27^2-r_b^2)/r_b
     assert_printed(ref.contact_ratio(g1, g2) * 2 * math.pi / g1["Z"], "0.41031")
     assert_printed(g1["alpha2"], "0.077736")
     assert_printed(g2["alpha2"], "0.067264")
 
 
 def test_ref_paper_pitch_point_components():
-    """Spec 2.8 table, to the printed digits."""
+    """docs/stiffness.md §8 table, to the printed digits."""
     g1, g2 = ref.paper_set()
     k = ref.pair_stiffness(g1, g2, ref.pitch_point(g1))
     assert_printed_all([k[key] for key in ref.KEYS],
@@ -128,8 +128,8 @@ def test_ref_paper_pitch_point_components():
 @pytest.mark.parametrize("root_model, spec", [("block", ("2.565e8", "4.576e8", "3.808e8")),
                                               ("tian", ("3.015e8", "5.446e8", "4.518e8"))])
 def test_ref_paper_mesh_statistics(root_model, spec):
-    """Spec 2.8 k_m min/max/mean. The max (smooth, double zone) must match to the printed
-    digits. min and mean get rtol 1e-3: the spec took them from a sampled k_m, and k_m jumps by
+    """docs/stiffness.md §8 k_m min/max/mean. The max (smooth, double zone) must match to the printed
+    digits. min and mean get rtol 1e-3: the table took them from a sampled k_m, and k_m jumps by
     ~2e8 N/m twice a period, so a few-hundred-point grid biases the mean by O(jump/n) ~ 5e-4
     and misses the true infimum at the single-zone end (exact here: 2.5645e8, mean 3.8063e8)."""
     g1, g2 = ref.paper_set()
@@ -146,7 +146,7 @@ def test_ref_paper_mesh_statistics(root_model, spec):
 
 
 def test_ref_other_spec_sets():
-    """Spec 4.2: ROSS set (contact ratio, Hertz as published by ROSS to 11 digits; TVMS
+    """docs/stiffness.md §10: ROSS set (contact ratio, Hertz as published by ROSS to 11 digits; TVMS
     min/max/mean to the printed digits) and Wu 19/48 7-spring with the Z1 root block."""
     g = ref.gear_dict(**_g6262)
     assert ref.contact_ratio(g, g) == pytest.approx(1.7897798668, rel=1e-10)
@@ -160,7 +160,7 @@ def test_ref_other_spec_sets():
     assert_printed(ref.contact_ratio(g1, g2), "1.6456")
     assert_printed_all(ref.mesh_statistics(g1, g2, seven_springs), ("4.90e8", "8.16e8", "6.95e8"))
 
-    # The spec's "Tian original" 19/48 numbers (6.54e8 / 1.160e9 / 9.79e8) are reproduced only with
+    # The "Tian original" 19/48 numbers of docs/stiffness.md §10 (6.54e8 / 1.160e9 / 9.79e8) are reproduced only with
     # a base-circle clamp for Z1 = 19 but the root-circle clamp for Z2 = 48; root_model="tian"
     # (base-circle clamp for every Z, as decided) gives a softer wheel: 5.79e8 / 1.055e9 / 8.85e8.
     def spec_tian(s):
@@ -171,7 +171,7 @@ def test_ref_other_spec_sets():
     assert_printed_all(ref.mesh_statistics(g1, g2, spec_tian), ("6.54e8", "1.160e9", "9.79e8"))
 
 
-# spec 3.6: (v deg, q1 mm) -> drops in % at entry, mid single-tooth zone, exit, and cases
+# docs/crack.md §7: (v deg, q1 mm) -> drops in % at entry, mid single-tooth zone, exit, and cases
 DROP_TABLE = [
     (45, 0.5, -0.7, -2.7, -7.1, "AAB"), (45, 1.0, -1.7, -6.5, -17.8, "AAB"),
     (45, 1.5, -2.9, -11.6, -31.2, "AAB"), (45, 2.0, -4.7, -18.7, -46.6, "AAA"),
@@ -219,7 +219,7 @@ def test_ref_crack_geometry_and_stage2():
                                             (200e9, 1.25, ("2.441e8", "3.599e8")),
                                             (200e9, 1.2, ("2.504e8", "3.691e8"))])
 def test_ref_iso6336_paper(e_pa, hf, spec):
-    """Spec 4.1 table (epsilon fixed by the 1.25 geometry, as in the spec)."""
+    """docs/stiffness.md §9 table (epsilon fixed by the 1.25 geometry, as there)."""
     g1, g2 = ref.paper_set()
     g1 = dict(g1, E=e_pa, hf=hf)
     g2 = dict(g2, E=e_pa, hf=hf)
@@ -244,7 +244,7 @@ def test_parameters_and_contact(name):
 
 def test_paper_pair_is_the_spec_set():
     assert_same_gears(ref.from_gearsim(gearsim.GearPair.paper()), ref.paper_set())
-    iso = gearsim.iso6336_stiffness(gearsim.GearPair.paper())  # spec 4.1, E = 200 GPa row
+    iso = gearsim.iso6336_stiffness(gearsim.GearPair.paper())  # docs/stiffness.md §9, E = 200 GPa row
     assert_printed_all((float(iso.single_pair), float(iso.mesh)), ("2.441e8", "3.599e8"))
 
 

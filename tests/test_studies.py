@@ -35,7 +35,7 @@ def test_friction_x_zero_then_linear_in_mu():
     s = studies.friction([0.0, 0.01, 0.02], **SHORT)
     h = s.mesh_harmonics(3)
     assert np.all(h[0] == 0.0)
-    # small-mu linearity (dynamics spec 10.6): doubling mu doubles each harmonic to 1 %
+    # small-mu linearity (docs/dynamics.md §14): doubling mu doubles each harmonic to 1 %
     np.testing.assert_allclose(h[2] / h[1], 2.0, rtol=0.01)
 
 

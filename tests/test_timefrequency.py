@@ -1,5 +1,5 @@
 """SPWVD against a NumPy port of MATLAB tfrspwv, the tftb port's lag offset documented, and
-the S-transform against the PyPI stockwell package (signal spec 3, 5, 7)."""
+the S-transform against the PyPI stockwell package (docs/signal.md §7, §9)."""
 
 import warnings
 
@@ -14,7 +14,7 @@ RNG = np.random.default_rng(7)
 
 
 def tfrspwv_port(z, n_freqs, g, h):
-    """MATLAB Time-Frequency Toolbox tfrspwv.m, transcribed loop by loop from signal spec 3.2
+    """MATLAB Time-Frequency Toolbox tfrspwv.m, transcribed loop by loop (its published loops; docs/signal.md §7)
     (1-based indices kept in the comments): the reference, deliberately slow and literal."""
     z = np.asarray(z, dtype=complex)
     xrow = z.size
@@ -69,7 +69,7 @@ def test_spwvd_band_and_hop_select_rows_and_columns():
 
 
 def test_spwvd_tone_properties():
-    # signal spec 3.2: analytic tone f0 = 0.15, N = 64, g = Hamming(7), h = Hamming(17)
+    # docs/signal.md §7: analytic tone f0 = 0.15, N = 64, g = Hamming(7), h = Hamming(17)
     n = 64
     z_real = np.cos(2 * np.pi * 0.15 * np.arange(n))
     w = gearsim.spwvd(z_real, 1.0, n_freqs=64, time_window=7, freq_window=17)
@@ -81,7 +81,7 @@ def test_spwvd_tone_properties():
 
 def test_tftb_port_is_off_by_one_lag():
     # The Python tftb 0.2 port stores the lag-tau product in the row of lag tau + 1 (signal
-    # spec 3.3): on the same tone its peak sits at bin 15 instead of tfrspwv's 19 and it has
+    # docs/signal.md §7): on the same tone its peak sits at bin 15 instead of tfrspwv's 19 and it has
     # large negative lobes. gearsim follows tfrspwv.
     # tftb pins numpy<2 though its SPWVD runs on numpy 2, so it is not in the [test] extra:
     # .ci/run installs it with --no-deps (README: "pip install --no-deps tftb==0.2.0")
@@ -203,7 +203,7 @@ def test_cwt_l2_matches_pywavelets(f):
     ours = gearsim.cwt(x, fs, [f], normalization="l2").values[0]
     theirs, _ = pywt.cwt(x, [scale], f"cmor2.0-{w0 / (2 * np.pi)}", method="fft")
     omega = 2 * np.pi * f / fs
-    # pywt differences its integrated wavelet: a factor sin(w/2)/(w/2) (signal spec 4.1)
+    # pywt differences its integrated wavelet: a factor sin(w/2)/(w/2) (docs/signal.md §8)
     sinc = np.sin(omega / 2) / (omega / 2)
     mid = slice(1000, 3000)
     # on average to 0.2 %; sample by sample pywt's resampled filter adds a ripple of up to

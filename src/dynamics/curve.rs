@@ -1,11 +1,11 @@
 //! Single-pair stiffness as a function of contact position, tabulated once per tooth state
-//! so that the right-hand side never runs the potential-energy integrals (dynamics spec 6).
+//! so that the right-hand side never runs the potential-energy integrals (docs/integrator.md §2).
 //!
 //! A healthy pair's stiffness is analytic in the contact position. It is interpolated by
 //! Chebyshev polynomials of degree 7 on 64 equal pieces of the path (the interpolant matches
 //! the quadrature to ~1e-13 and costs ~10 flops to evaluate, which matters: the right-hand
 //! side runs a million times per simulated second). A stage-1 crack has a kink where the
-//! limit line leaves the load point (Case B to Case A, stiffness spec 3.2); the path is split
+//! limit line leaves the load point (Case B to Case A, docs/crack.md §3); the path is split
 //! there first, so no piece straddles the kink.
 
 use crate::error::Result;

@@ -1,6 +1,6 @@
 //! The 8-DOF gear-pair model (motor; pinion x, y, theta; wheel x, y, theta; load) with
 //! time-varying mesh stiffness and damping, a backlash dead zone and sliding friction
-//! (dynamics spec sections 2-7), and its simulation on the DOP853 integrator.
+//! (docs/dynamics.md), and its simulation on the DOP853 integrator.
 pub mod batch;
 pub mod curve;
 pub mod model;

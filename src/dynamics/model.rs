@@ -1,4 +1,4 @@
-//! Right-hand side of the 8-DOF model in perturbation coordinates (dynamics spec 5-6).
+//! Right-hand side of the 8-DOF model in perturbation coordinates (docs/dynamics.md §7-8).
 //!
 //! State z = [phi_m, phi_p, phi_g, phi_l, x_p, y_p, x_g, y_g, and their rates]: angles are
 //! deviations from the nominal rotation (theta = Omega t + phi), each positive in its own
@@ -195,7 +195,7 @@ impl GearModel {
         out
     }
 
-    /// Sliding friction of the pairs in contact (dynamics spec 4), into `out`. Out of line:
+    /// Sliding friction of the pairs in contact (docs/dynamics.md §6), into `out`. Out of line:
     /// it is skipped when mu = 0 and would otherwise bloat every inlined right-hand side.
     #[inline(never)]
     fn friction(&self, out: &mut MeshState, mode: &Mode, k: &[f64; MAX_PAIRS], s: &[f64; MAX_PAIRS]) {

@@ -1,7 +1,7 @@
 //! Parameters of the 8-DOF model, SI units. Defaults and their sources live in the Python
 //! `System` dataclass; here they are plain numbers.
 
-/// Mesh damping law (dynamics spec section 3).
+/// Mesh damping law (docs/dynamics.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MeshDamping {
     /// C = (c_m / K_mean) K(t), c_m = 2 zeta sqrt(K_mean m_e).
@@ -73,7 +73,7 @@ pub struct DynamicsParams {
 }
 
 impl DynamicsParams {
-    /// The paper's Tables 1-2 as the dynamics spec corrects them, at 2400 rpm and 20 N m,
+    /// The paper's Tables 1-2 as docs/dynamics.md §11 corrects them, at 2400 rpm and 20 N m,
     /// frictionless and without backlash: the defaults of Python's `System.paper()`
     /// (the source of each value is documented there). For tests and benchmarks.
     pub fn paper() -> Self {

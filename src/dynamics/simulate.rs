@@ -1,6 +1,6 @@
 //! Simulation driver: builds the model from a gear pair, starts from static equilibrium,
 //! integrates segment by segment between the known stiffness and friction jumps (and the
-//! backlash events), and samples the dense output at t_k = k / fs (dynamics spec 7, 11).
+//! backlash events), and samples the dense output at t_k = k / fs (docs/dynamics.md §10, docs/integrator.md §5-7).
 
 use super::curve::StiffnessCurve;
 use super::model::{GearModel, MeshState, Mode, State};
@@ -29,7 +29,7 @@ pub enum Tvms {
 }
 
 /// Typical magnitudes of the 16 states (rad, m, rad/s, m/s): atol = rtol * scale gives the
-/// dynamics spec's reference tolerances at rtol = 1e-10 (section 11.3).
+/// reference tolerances at rtol = 1e-10 (docs/integrator.md §9).
 pub const STATE_SCALE: [f64; 16] = [
     1e-3, 1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5, 1e-5, 1.0, 1.0, 1.0, 1.0, 1e-2, 1e-2, 1e-2, 1e-2,
 ];
@@ -125,7 +125,7 @@ pub fn breakpoint_fractions(model: &GearModel) -> Vec<f64> {
 
 /// Healthy mean mesh stiffness over a mesh period, and the quasi-static friction torque loss
 /// referred to the pinion, Delta T_f = mu (1 + rho) <sum |N_i| |s_i - s_P|> with N = T_m / R_p
-/// (dynamics spec 4), both integrated exactly on the smooth pieces of the period.
+/// (docs/dynamics.md §6), both integrated exactly on the smooth pieces of the period.
 fn period_averages(model: &GearModel) -> (f64, f64) {
     let mesh_time = model.base_pitch / (model.rb_p * model.p.pinion_speed);
     let mut cuts = breakpoint_fractions(model);
@@ -166,7 +166,7 @@ fn clone_shallow(m: &GearModel) -> GearModel {
     GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, ..*m }
 }
 
-/// Static equilibrium at the mean stiffness without friction forces (dynamics spec 7); the
+/// Static equilibrium at the mean stiffness without friction forces (docs/dynamics.md §10); the
 /// load coupling carries the load torque, so the load inertia starts balanced.
 pub fn static_state(model: &GearModel) -> State {
     let p = &model.p;

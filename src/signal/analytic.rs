@@ -1,4 +1,4 @@
-//! Analytic signal in the scipy.signal.hilbert / MATLAB hilbert convention (signal spec 2):
+//! Analytic signal in the scipy.signal.hilbert / MATLAB hilbert convention (docs/signal.md §2):
 //! X = FFT(x); keep bin 0 (and N/2 for even N), double bins 1..N/2, zero the negative ones.
 
 use super::check_signal;
@@ -33,7 +33,7 @@ mod tests {
 
     #[test]
     fn matches_the_published_test_vector() {
-        // claudiodsf/stockwell tests/test_stockwell.py::test_hilbert_basic (signal spec 2)
+        // claudiodsf/stockwell tests/test_stockwell.py::test_hilbert_basic (docs/signal.md §2)
         let z = analytic_signal(&(0..10).map(f64::from).collect::<Vec<_>>()).unwrap();
         let im = [5.50552768, -0.64983939, -0.64983939, -2.10292445];
         for (k, want) in im.iter().enumerate() {

@@ -1,4 +1,4 @@
-//! Continuous wavelet transform with an analytic wavelet, by FFT (signal spec 4). In the
+//! Continuous wavelet transform with an analytic wavelet, by FFT (docs/signal.md §8). In the
 //! frequency domain the wavelet at scale s is psi^(s w) for w > 0 and 0 otherwise:
 //!
 //! - Morlet (Gabor): psi^(w) = 2 exp(-(w - w0)^2 / 2), peak at w_p = w0. The admissibility

@@ -1,4 +1,4 @@
-//! Gear condition indicators (signal spec 8.2; Samuel & Pines 2005; Lebold et al. 2000;
+//! Gear condition indicators (docs/signal.md §5; Samuel & Pines 2005; Lebold et al. 2000;
 //! Stewart 1977; Martin 1989; Zakrajsek, Townsend & Decker 1993). Kurtosis-type indicators
 //! use the Pearson convention: 3 for Gaussian noise.
 

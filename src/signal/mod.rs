@@ -1,6 +1,6 @@
 //! Signal processing for crack detection, independent of the gear model (any 1-D signal):
 //! spectra, the analytic signal, time-synchronous averaging, the residual and difference
-//! signals and the gear condition indicators (signal spec sections 2 and 8).
+//! signals and the gear condition indicators (docs/signal.md §2-5).
 pub mod analytic;
 pub mod cwt;
 pub mod indicators;

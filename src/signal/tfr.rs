@@ -1,5 +1,5 @@
 //! Time-frequency distributions: the smoothed pseudo Wigner-Ville distribution with MATLAB
-//! `tfrspwv` semantics (signal spec 3.2, computed by per-lag time smoothing, 3.5) and the
+//! `tfrspwv` semantics (docs/signal.md §7, computed by per-lag time smoothing) and the
 //! S-transform in the PyPI `stockwell` convention (5.2). Both compute only the requested
 //! band of rows and every `hop`-th column, and check the output size against a memory limit
 //! before allocating.
@@ -43,7 +43,7 @@ pub struct SpwvdOptions {
 /// Time smoothing of one lag product by g, renormalised over the part of g that meets valid
 /// samples (MATLAB's edge renormalisation): sum_p g[Lg+p] K[n-p] / sum_p g[Lg+p] valid[n-p].
 /// The numerator is a direct sum at the output columns for short windows and an FFT
-/// convolution over the whole record for long ones (signal spec 3.5); the denominator comes
+/// convolution over the whole record for long ones (docs/signal.md §7); the denominator comes
 /// from prefix sums of g.
 struct Smoother {
     g: Vec<f64>,

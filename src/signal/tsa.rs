@@ -1,5 +1,5 @@
 //! Time-synchronous averaging and the regular / residual / difference decomposition
-//! (signal spec 8.1; McFadden 1987; Lebold et al. 2000; MATLAB tsa, tsaregular, tsaresidual,
+//! (docs/signal.md §3-4; McFadden 1987; Lebold et al. 2000; MATLAB tsa, tsaregular, tsaresidual,
 //! tsadifference).
 
 use super::{check_fs, check_signal};

@@ -1,8 +1,8 @@
 //! Straight tooth-root crack: stage 1 (depth q1 up to q1max) and stage 2 (q2 beyond the
 //! tooth centre line), as a limit line that bounds the load-carrying ligament of each
-//! section (Tian 2004; Wu, Zuo & Parey 2008; stiffness spec section 3).
+//! section (Tian 2004; Wu, Zuo & Parey 2008; docs/crack.md).
 //!
-//! # Stage-2 rule (decision, stiffness spec 3.3 and 7.4)
+//! # Stage-2 rule (docs/crack.md §4)
 //!
 //! In stage 1 the limit line runs parallel to the centre line at the crack-tip offset
 //! h_q = h_c - q1 sin v; material between it and the cracked flank carries no load. Carried

@@ -1,5 +1,5 @@
 //! Fillet-foundation (gear body) compliance of Sainsot, Velex & Duverger (2004),
-//! J. Mech. Des. 126:748-752, stiffness spec section 2.5.
+//! J. Mech. Des. 126:748-752, docs/stiffness.md §5.
 //!
 //! ```text
 //! 1/kf = cos^2 alpha1 / (E L) { L* (u_f/S_f)^2 + M* (u_f/S_f) + P* (1 + Q* tan^2 alpha1) }
@@ -63,7 +63,7 @@ mod tests {
 
     #[test]
     fn pitch_point_values_match_the_spec_table() {
-        // stiffness spec 2.8: kf at the pitch point, r_int = 10 mm: 9.85e8 (pinion), 8.59e8 (wheel)
+        // docs/stiffness.md §8: kf at the pitch point, r_int = 10 mm: 9.85e8 (pinion), 8.59e8 (wheel)
         for (z, want) in [(25, 9.85e8), (30, 8.59e8)] {
             let g = GearGeometry::new(GearSpec::standard(z, 2e-3, 0.02, 0.01)).unwrap();
             let a1 = 20f64.to_radians().tan() - g.half_base_angle;

@@ -132,7 +132,7 @@ pub struct GearGeometry {
     /// alpha2: half the tooth angle on the base circle (rad).
     pub half_base_angle: f64,
     /// theta_f: angle between the tooth centre line and the end of the fillet on the root
-    /// circle, for a rack-generated tooth (stiffness spec section 2.5).
+    /// circle, for a rack-generated tooth (docs/stiffness.md §5).
     pub fillet_angle: f64,
 }
 
@@ -305,7 +305,7 @@ impl PairGeometry {
     }
 
     /// Load angles alpha1 (pinion, wheel) at contact position s: the angle between the
-    /// line of action and the normal to each tooth's centre line (stiffness spec 2.1-2.2).
+    /// line of action and the normal to each tooth's centre line (docs/geometry.md §5).
     pub fn load_angles(&self, s: f64) -> (f64, f64) {
         let a_p = s / self.pinion.base_radius - self.pinion.half_base_angle;
         let a_w = (self.line_of_action_length - s) / self.wheel.base_radius - self.wheel.half_base_angle;
@@ -340,7 +340,7 @@ mod tests {
         assert!((g.pinion.half_base_angle - 0.077736).abs() < 1e-6);
         assert!((g.wheel.half_base_angle - 0.067264).abs() < 1e-6);
         assert!((g.contact_start / g.pinion.base_radius - 0.1561836).abs() < 1e-6);
-        // the spec prints 0.566493; sqrt(27^2 - 23.49232^2) / 23.49232 = 0.5664963
+        // a hand value of 0.566493 is a slip: sqrt(27^2 - 23.49232^2) / 23.49232 = 0.5664963
         assert!((g.contact_end / g.pinion.base_radius - 0.5664963).abs() < 1e-6);
         assert!((g.centre_distance - 0.055).abs() < 1e-12);
         // pitch point load angle of the pinion: tan a0 - alpha2

@@ -1,6 +1,6 @@
 //! ISO 6336-1:2006 method B single stiffness c' and mesh stiffness c_gamma_alpha of spur
 //! gears (formulas as quoted in gfsReboucas/Drivetrain `Gear_Set.m` and efirvida/python-gearbox;
-//! stiffness spec section 4.1). The independent cross-check of the potential-energy TVMS.
+//! docs/stiffness.md §9). The independent cross-check of the potential-energy TVMS.
 
 use super::geometry::PairGeometry;
 
@@ -50,7 +50,7 @@ mod tests {
     fn paper_pair_matches_the_spec_table() {
         let p = PairGeometry::new(GearSpec::standard(25, 2e-3, 0.02, 0.01), GearSpec::standard(30, 2e-3, 0.02, 0.01)).unwrap();
         let iso = iso6336(&p);
-        // spec 4.1: c'_th = 16.117, c' = 12.205, c_gamma_alpha = 17.996 N/(mm um) at E = 200 GPa
+        // docs/stiffness.md §9: c'_th = 16.117, c' = 12.205, c_gamma_alpha = 17.996 N/(mm um) at E = 200 GPa
         assert!((iso.c_prime_theoretical / 16.117e9 - 1.0).abs() < 1e-4);
         assert!((iso.c_prime / 12.205e9 - 1.0).abs() < 1e-4);
         assert!((iso.c_gamma_alpha / 17.996e9 - 1.0).abs() < 1e-4);

@@ -1,5 +1,5 @@
 //! Pair stiffness (nine springs in series) and the time-varying mesh stiffness over a mesh
-//! period or over one revolution of a cracked gear (stiffness spec 2.2, 2.7).
+//! period or over one revolution of a cracked gear (docs/geometry.md §3-4, docs/stiffness.md §6).
 //!
 //! Angle convention: pinion angle theta1 = 0 when tooth 0 of the pinion and tooth 0 of the
 //! wheel enter contact at the start of active contact. Teeth are numbered in the order in
@@ -284,7 +284,7 @@ mod tests {
 
     #[test]
     fn healthy_mesh_matches_the_spec_reference_numbers() {
-        // stiffness spec 2.8 baseline: min 2.565e8, max 4.576e8, mean 3.808e8 N/m
+        // docs/stiffness.md §8: min 2.565e8, max 4.576e8, mean 3.808e8 N/m
         let m = mesh_stiffness(&paper(RootModel::Block, None), 2000).unwrap();
         let (min, max, mean) = stats(&m.total);
         assert!((min / 2.565e8 - 1.0).abs() < 2e-3, "{min:e}");
@@ -322,7 +322,7 @@ mod tests {
 
     #[test]
     fn stage1_drops_match_the_spec_table() {
-        // stiffness spec 3.6, v = 45 deg: (q1 mm, entry %, mid single-contact %, exit %)
+        // docs/crack.md §7, v = 45 deg: (q1 mm, entry %, mid single-contact %, exit %)
         let table = [(0.5, -0.7, -2.7, -7.1), (1.0, -1.7, -6.5, -17.8), (2.0, -4.7, -18.7, -46.6), (2.5, -7.5, -28.6, -62.6)];
         for (q1, entry, mid, exit) in table {
             let crack = CrackSpec { gear: CrackedGear::Pinion, tooth: 0, angle: 45f64.to_radians(), size: CrackSize::Depth(q1 * 1e-3) };

@@ -3,7 +3,7 @@
 //! The tooth integrands are smooth on each segment between kinks (the crack limit line),
 //! so a fixed-order Gauss-Legendre rule on short panels converges far faster than the
 //! uniform sums of some public codes (a 100-point uniform sum is +1.16 % off on 1/kb,
-//! stiffness spec section 2.6).
+//! docs/stiffness.md §7).
 
 use std::sync::OnceLock;
 

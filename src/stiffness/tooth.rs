@@ -1,5 +1,5 @@
 //! The tooth as a variable-section cantilever: bending, shear and axial compliance by the
-//! potential-energy method (Yang & Lin 1987; Tian 2004; stiffness spec sections 2.1-2.3, 3).
+//! potential-energy method (Yang & Lin 1987; Tian 2004; docs/stiffness.md §3-4, docs/crack.md).
 //!
 //! Every section at centre-line height y has a load-carrying width t (2 h_x when healthy,
 //! h_x + x_lim under a crack limit line), I = t^3 L / 12 and A = t L. With the load angle
@@ -20,7 +20,7 @@ use super::geometry::GearGeometry;
 use super::quadrature::GaussLegendre;
 use crate::error::{GearError, Result};
 
-/// Where the cantilever is clamped (stiffness spec 2.3).
+/// Where the cantilever is clamped (docs/stiffness.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RootModel {
     /// Involute cantilever on the base circle plus a constant-thickness block down to the
@@ -295,7 +295,7 @@ mod tests {
         let m = t.moments(&[-a1]).unwrap()[0];
         let mt = tian.moments(&[-a1]).unwrap()[0];
         let (bl, tn) = (t.compliance(&m, a1), tian.compliance(&mt, a1));
-        // spec 2.3(b) closed forms for the block alone
+        // docs/stiffness.md §4: closed forms for the block alone
         let (a2, rb, rf) = (g.half_base_angle, g.base_radius, g.root_radius);
         let a3 = (rb * a2.sin() / rf).asin();
         let el = 2e11 * 0.02;
@@ -314,7 +314,7 @@ mod tests {
         let t = ToothModel::new(&g, 0.02, RootModel::Block, None).unwrap();
         let a1 = 20f64.to_radians().tan() - g.half_base_angle;
         let c = t.compliance(&t.moments(&[-a1]).unwrap()[0], a1);
-        // stiffness spec 2.8, pinion: kb 5.899e9, ks 1.950e9, ka 7.02e10 N/m
+        // docs/stiffness.md §8, pinion: kb 5.899e9, ks 1.950e9, ka 7.02e10 N/m
         assert!((1.0 / c.bending / 5.899e9 - 1.0).abs() < 1e-3, "{}", 1.0 / c.bending);
         assert!((1.0 / c.shear / 1.950e9 - 1.0).abs() < 1e-3, "{}", 1.0 / c.shear);
         assert!((1.0 / c.axial / 7.02e10 - 1.0).abs() < 2e-3, "{}", 1.0 / c.axial);
