@@ -2,7 +2,7 @@
 //! `cargo bench --bench dynamics_kernel`. The Python-level comparison with the peers is
 //! benchmarks/bench_dynamics.py.
 use _core::dynamics::params::DynamicsParams;
-use _core::dynamics::simulate::{self, Method, STATE_SCALE, Sampling, Tvms};
+use _core::dynamics::simulate::{self, Method, Outputs, STATE_SCALE, Sampling, Tvms};
 use _core::stiffness::geometry::GearSpec;
 use _core::stiffness::tooth::RootModel;
 use nalgebra::SVector;
@@ -15,7 +15,7 @@ fn main() {
     let z0 = simulate::static_state(&model);
     for rtol in [1e-7, 1e-8, 1e-10] {
         let atol = SVector::<f64, 16>::from_iterator(STATE_SCALE.iter().map(|s| s * rtol));
-        let sampling = Sampling { fs: 20_000.0, first: 0, count: 20_000, rtol, atol, max_steps: 100_000_000 };
+        let sampling = Sampling { fs: 20_000.0, first: 0, count: 20_000, rtol, atol, max_steps: 100_000_000, outputs: Outputs::ALL };
         let mut best = f64::INFINITY;
         let mut evals = 0;
         for _ in 0..5 {

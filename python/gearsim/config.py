@@ -34,6 +34,7 @@ The format (SI units; every section and key optional; a missing gear is the pape
     rtol = 1e-8
     output = "points"       # or "measured"
     method = "auto"
+    # outputs = ["y_p_acc"]  # keep only these signals (default: every signal)
 
     [stiffness]         # gearsim.mesh_stiffness keywords
     points_per_mesh = 500
@@ -75,7 +76,8 @@ from .dynamics.system import System
 __all__ = ["RunConfig", "load_config", "read_toml"]
 
 _SIMULATE = {"duration": float, "fs": float, "transient": float, "rtol": float, "atol": float,
-             "output": ("points", "measured"), "method": ("auto", "dop853", "radau"), "max_steps": int}
+             "output": ("points", "measured"), "method": ("auto", "dop853", "radau"), "max_steps": int,
+             "outputs": list}
 _STIFFNESS = {"points_per_mesh": int, "root_model": ("block", "tian")}
 _CRACK = {"depth": float, "q2": float, "angle": float, "angle_deg": float, "tooth": int,
           "gear": ("pinion", "wheel")}
@@ -124,6 +126,10 @@ def _check_type(where: str, key: str, value: Any, expected: Any) -> Any:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{where} {key} must be an integer, got {value!r}")
         return value
+    if expected is list:  # of strings (the names themselves are checked by the function they go to)
+        if not isinstance(value, list) or not all(isinstance(x, str) for x in value):
+            raise ConfigError(f"{where} {key} must be a list of strings, got {value!r}")
+        return tuple(value)
     if expected is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{where} {key} must be a number, got {value!r}")

@@ -5,8 +5,10 @@
 
 use super::model::State;
 use super::params::DynamicsParams;
-use super::simulate::{self as kernel, Method, Record, Sampling, SimulationError, Tvms};
+pub use super::simulate::CaseError;
+use super::simulate::{self as kernel, Method, Record, Sampling, Tvms};
 use crate::error::GearError;
+use crate::signal::tfr;
 use crate::stiffness::crack::CrackSpec;
 use crate::stiffness::geometry::GearSpec;
 use rayon::prelude::*;
@@ -32,6 +34,19 @@ pub struct Case {
     /// Start state at t = 0; None for the frictionless static equilibrium.
     pub initial_state: Option<State>,
     pub method: MethodChoice,
+    /// Bytes the record, and what the caller derives from it, may take (`memory_needed`).
+    pub memory_limit: f64,
+    /// Set when the caller filters the record and keeps every `factor`-th sample (the
+    /// measured chain: integrated at `factor` times the output rate).
+    pub decimation: Option<Decimation>,
+}
+
+/// The caller's low-pass filtering and decimation of a record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Decimation {
+    pub factor: usize,
+    /// Samples of the decimated record.
+    pub samples: usize,
 }
 
 /// A finished simulation: the record and the model summary.
@@ -46,21 +61,40 @@ pub struct Outcome {
     pub stiffness_ratio: f64,
 }
 
-/// Why one case failed: the model could not be built, or the integrator stopped.
-#[derive(Debug, Clone, PartialEq)]
-pub enum CaseError {
-    Model(GearError),
-    Solver(SimulationError),
+/// Bytes a case needs at its peak: its record, and when the caller decimates it (the
+/// measured chain filters each signal with numpy's convolution), two working copies of the
+/// widest signal at the integration rate and the decimated record.
+pub fn memory_needed(case: &Case) -> f64 {
+    let o = &case.sampling.outputs;
+    let n = case.sampling.count as f64;
+    let record = o.record_bytes(n);
+    match case.decimation {
+        None => record,
+        Some(d) => record + 2.0 * 8.0 * n * o.widest() as f64 + o.record_bytes(d.samples as f64),
+    }
 }
 
-impl From<GearError> for CaseError {
-    fn from(e: GearError) -> Self {
-        CaseError::Model(e)
-    }
+/// Refuses a case whose `memory_needed` is above its memory limit, naming the size and how
+/// to bring it down.
+pub fn check_memory(case: &Case) -> Result<(), GearError> {
+    let o = &case.sampling.outputs;
+    let what = match case.decimation {
+        None => format!("this simulation ({} samples of {} signals)", case.sampling.count, o.columns()),
+        Some(d) => format!(
+            "this simulation ({} samples of {} signals at {} x fs, decimated to {})",
+            case.sampling.count,
+            o.columns(),
+            d.factor,
+            d.samples
+        ),
+    };
+    let advice = "shorten the duration, keep only the signals needed with outputs=(\"y_p_acc\", ...), or raise the limit with gearsim.timefrequency.set_memory_limit";
+    tfr::check_memory(&what, memory_needed(case), case.memory_limit, advice)
 }
 
 /// Builds the model and integrates one case; `cancel` is polled once per step.
 pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseError> {
+    check_memory(case)?;
     let model = kernel::build_model(case.pinion, case.wheel, case.params, case.tvms, case.crack)?;
     let z0 = case.initial_state.unwrap_or_else(|| kernel::static_state(&model));
     let ratio = kernel::stiffness_ratio(&model, &z0);
@@ -70,7 +104,7 @@ pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseE
         MethodChoice::Auto if ratio > kernel::STIFF_RATIO => Method::Radau,
         MethodChoice::Auto => Method::Dop853,
     };
-    let record = kernel::simulate(&model, z0, &case.sampling, method, cancel).map_err(CaseError::Solver)?;
+    let record = kernel::simulate(&model, z0, &case.sampling, method, cancel)?;
     Ok(Outcome {
         record,
         initial_state: z0,
@@ -98,6 +132,7 @@ pub fn simulate_many(cases: &[Case], cancel: &AtomicBool) -> Vec<Result<Outcome,
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::record::Outputs;
     use nalgebra::SVector;
 
     fn gear(teeth: u32) -> GearSpec {
@@ -120,9 +155,12 @@ mod tests {
                 rtol,
                 atol: SVector::from_iterator(kernel::STATE_SCALE.iter().map(|s| s * rtol)),
                 max_steps: 1_000_000,
+                outputs: Outputs::ALL,
             },
             initial_state: None,
             method: MethodChoice::Auto,
+            memory_limit: 1e9,
+            decimation: None,
         }
     }
 
@@ -150,6 +188,53 @@ mod tests {
         let out = simulate_many(&cases, &AtomicBool::new(false));
         assert!(out[0].is_ok());
         assert!(matches!(out[1], Err(CaseError::Solver(_))));
+    }
+
+    #[test]
+    fn kept_signals_are_those_of_a_full_run() {
+        let full = run_case(&case(20.0, 0.05), &|| false).unwrap().record;
+        let mut c = case(20.0, 0.05);
+        c.sampling.outputs = Outputs::select(&[5, 13], &[5], &[1]).unwrap();
+        let part = run_case(&c, &|| false).unwrap().record;
+        assert_eq!(part.t, full.t);
+        let column = |v: &[f64], width: usize, i: usize| v.iter().skip(i).step_by(width).copied().collect::<Vec<_>>();
+        assert_eq!(column(&part.states, 2, 0), column(&full.states, 16, 5));
+        assert_eq!(column(&part.states, 2, 1), column(&full.states, 16, 13));
+        assert_eq!(part.accelerations, column(&full.accelerations, 8, 5));
+        assert_eq!(part.friction_force, full.friction_force);
+        assert!(part.mesh_force.is_empty() && part.mesh_stiffness.is_empty() && part.mesh_deflection.is_empty());
+        assert_eq!(part.stats, full.stats);
+    }
+
+    #[test]
+    fn memory_is_checked_before_running() {
+        let mut c = case(20.0, 0.0);
+        assert_eq!(memory_needed(&c), 100.0 * 8.0 * 29.0);
+        c.memory_limit = 1e4;
+        let ran = std::cell::Cell::new(false);
+        let out = run_case(&c, &|| {
+            ran.set(true);
+            false
+        });
+        let Err(CaseError::Model(GearError::Memory(msg))) = out else { panic!("expected a memory error, got {out:?}") };
+        assert!(!ran.get(), "refused before the first step");
+        assert!(msg.contains("100 samples of 28 signals") && msg.contains("GiB") && msg.contains("outputs="), "{msg}");
+        // one signal fits
+        c.sampling.outputs = Outputs::select(&[], &[5], &[]).unwrap();
+        assert_eq!(memory_needed(&c), 100.0 * 8.0 * 2.0);
+        assert!(run_case(&c, &|| false).is_ok());
+        // the measured chain's filtering counts too
+        c.decimation = Some(Decimation { factor: 5, samples: 20 });
+        assert_eq!(memory_needed(&c), 1600.0 + 2.0 * 8.0 * 100.0 + 20.0 * 16.0);
+    }
+
+    #[test]
+    fn an_endless_sample_range_is_refused_not_overflowed() {
+        let mut c = case(20.0, 0.0);
+        c.sampling.first = u64::MAX - 10;
+        assert!(matches!(run_case(&c, &|| false), Err(CaseError::Model(GearError::Parameter { .. }))));
+        c.sampling.first = 1 << 53;
+        assert!(matches!(run_case(&c, &|| false), Err(CaseError::Model(GearError::Parameter { .. }))));
     }
 
     #[test]

@@ -5,4 +5,5 @@ pub mod batch;
 pub mod curve;
 pub mod model;
 pub mod params;
+pub mod record;
 pub mod simulate;

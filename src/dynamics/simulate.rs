@@ -3,12 +3,13 @@
 //! backlash events), and samples the dense output at t_k = k / fs (docs/dynamics.md §10, docs/integrator.md §5-7).
 
 use super::curve::StiffnessCurve;
-use super::model::{GearModel, MeshState, Mode, State};
+use super::model::{GearModel, Mode, State};
+pub use super::record::{Outputs, Record};
 use super::params::{DynamicsParams, FrictionSplit, Load};
 use crate::error::{GearError, Result};
 use crate::ode::dop853::Dop853;
 use crate::ode::radau::Radau;
-use crate::ode::{OdeError, Options, SegmentSolver, Stats};
+use crate::ode::{OdeError, Options, SegmentSolver};
 use crate::stiffness::crack::CrackSpec;
 use crate::stiffness::geometry::GearSpec;
 use crate::stiffness::mesh::PairModel;
@@ -225,26 +226,25 @@ pub struct Sampling {
     pub rtol: f64,
     pub atol: SVector<f64, 16>,
     pub max_steps: u64,
+    /// The signals the record keeps.
+    pub outputs: Outputs,
 }
 
-/// The sampled record.
-#[derive(Debug, Clone, Default)]
-pub struct Record {
-    pub t: Vec<f64>,
-    /// Row-major (count, 16).
-    pub states: Vec<f64>,
-    /// Row-major (count, 8): second derivatives of the 8 coordinates.
-    pub accelerations: Vec<f64>,
-    pub mesh_force: Vec<f64>,
-    pub friction_force: Vec<f64>,
-    pub mesh_stiffness: Vec<f64>,
-    pub mesh_deflection: Vec<f64>,
-    pub stats: Stats,
-    /// Whether the teeth separated (or touched on the back side) at some point.
-    pub contact_lost: bool,
-    pub back_contact: bool,
-    pub segments: u64,
-    pub events: u64,
+impl Sampling {
+    /// One past the last sample index. Below 2^53 every index converts to f64 exactly, so
+    /// t_k = k / fs is the correctly rounded time and the step loop's comparisons hold.
+    pub fn end(&self) -> Result<u64> {
+        let limit = 1u64 << 53;
+        u64::try_from(self.count)
+            .ok()
+            .and_then(|n| self.first.checked_add(n))
+            .filter(|&e| e <= limit)
+            .ok_or_else(|| {
+                let span = (self.first as f64 + self.count as f64) / self.fs;
+                let expected = format!("below 2^53 samples ({:.3e} s at fs = {} Hz)", limit as f64 / self.fs, self.fs);
+                GearError::parameter("transient + duration", span, expected)
+            })
+    }
 }
 
 /// A failed simulation: what went wrong and the time reached.
@@ -256,6 +256,20 @@ pub struct SimulationError {
 impl SimulationError {
     pub fn time(&self) -> f64 {
         self.error.time()
+    }
+}
+
+/// Why one simulation failed: its input was refused (or its record could not be
+/// allocated), or the integrator stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CaseError {
+    Model(GearError),
+    Solver(SimulationError),
+}
+
+impl From<GearError> for CaseError {
+    fn from(e: GearError) -> Self {
+        CaseError::Model(e)
     }
 }
 
@@ -274,26 +288,30 @@ fn region_of(model: &GearModel, z: &State) -> i8 {
     }
 }
 
-/// Integrates from `z0` at t = 0 with `method` and samples the record.
+/// Integrates from `z0` at t = 0 with `method` and samples the record. The record is
+/// allocated first, whole: a size the allocator refuses is an error, not an abort.
 pub fn simulate(
     model: &GearModel,
     z0: State,
     sampling: &Sampling,
     method: Method,
     cancel: &dyn Fn() -> bool,
-) -> std::result::Result<Record, SimulationError> {
+) -> std::result::Result<Record, CaseError> {
+    sampling.end()?;
+    let rec = Record::with_capacity(sampling.count, sampling.outputs)?;
     let options = Options { rtol: sampling.rtol, atol: sampling.atol, max_step: f64::INFINITY, max_steps: sampling.max_steps };
-    match method {
+    let result = match method {
         Method::Dop853 => {
             #[cfg(target_arch = "x86_64")]
             if crate::simd::use_avx2() {
                 // SAFETY: use_avx2 is true only on a CPU with AVX2.
-                return unsafe { run_dop853_avx2(model, z0, sampling, options, cancel) };
+                return unsafe { run_dop853_avx2(model, z0, sampling, options, rec, cancel) }.map_err(CaseError::Solver);
             }
-            run(model, z0, sampling, Dop853::new(options), cancel)
+            run(model, z0, sampling, Dop853::new(options), rec, cancel)
         }
-        Method::Radau => run(model, z0, sampling, Radau::new(options), cancel),
-    }
+        Method::Radau => run(model, z0, sampling, Radau::new(options), rec, cancel),
+    };
+    result.map_err(CaseError::Solver)
 }
 
 /// The same DOP853 run compiled for AVX2 (wider vector registers for the 16-state stage
@@ -307,9 +325,10 @@ fn run_dop853_avx2(
     z0: State,
     sampling: &Sampling,
     options: Options<16>,
+    rec: Record,
     cancel: &dyn Fn() -> bool,
 ) -> std::result::Result<Record, SimulationError> {
-    run(model, z0, sampling, Dop853::new(options), cancel)
+    run(model, z0, sampling, Dop853::new(options), rec, cancel)
 }
 
 #[inline(always)]
@@ -318,26 +337,17 @@ fn run<S: SegmentSolver<16>>(
     z0: State,
     sampling: &Sampling,
     mut solver: S,
+    mut rec: Record,
     cancel: &dyn Fn() -> bool,
 ) -> std::result::Result<Record, SimulationError> {
     let fs = sampling.fs;
     let k_first = sampling.first;
+    // checked by simulate (Sampling::end)
     let k_end = k_first + sampling.count as u64;
     // One sample period past the last sample, so every sample lies strictly inside.
     let t_stop = k_end as f64 / fs;
     let mesh_time = model.base_pitch / (model.rb_p * model.p.pinion_speed);
     let fractions = breakpoint_fractions(model);
-    let n = sampling.count;
-    let mut rec = Record {
-        t: Vec::with_capacity(n),
-        states: Vec::with_capacity(16 * n),
-        accelerations: Vec::with_capacity(8 * n),
-        mesh_force: Vec::with_capacity(n),
-        friction_force: Vec::with_capacity(n),
-        mesh_stiffness: Vec::with_capacity(n),
-        mesh_deflection: Vec::with_capacity(n),
-        ..Default::default()
-    };
     let next_k = std::cell::Cell::new(k_first);
     // time of the next sample, k / fs, kept alongside so the per-step test needs no division
     let next_t = std::cell::Cell::new(k_first as f64 / fs);
@@ -419,8 +429,7 @@ fn run<S: SegmentSolver<16>>(
                                 break;
                             }
                             let zk = d.eval(tk);
-                            let (dz, m) = model.rhs(tk, &zk, &mode);
-                            push_sample(record, tk, &zk, &dz, &m);
+                            record.push(tk, &zk, || model.rhs(tk, &zk, &mode));
                             next_k.set(next_k.get() + 1);
                             next_t.set(next_k.get() as f64 / fs);
                         }
@@ -456,14 +465,4 @@ fn run<S: SegmentSolver<16>>(
     }
     rec.stats = solver.stats();
     Ok(rec)
-}
-
-fn push_sample(rec: &mut Record, t: f64, z: &State, dz: &State, m: &MeshState) {
-    rec.t.push(t);
-    rec.states.extend(z.iter());
-    rec.accelerations.extend(dz.iter().skip(8));
-    rec.mesh_force.push(m.force);
-    rec.friction_force.push(m.friction);
-    rec.mesh_stiffness.push(m.stiffness);
-    rec.mesh_deflection.push(m.deflection);
 }

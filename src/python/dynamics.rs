@@ -5,14 +5,15 @@
 use super::args::{PyCrack, PyGear};
 use super::errors::{solver_error, to_py};
 use super::runtime::{internal, interruptible, pool, rows};
-use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
+use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
 use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
-use crate::dynamics::simulate::{self as kernel, Method, STATE_SCALE, Sampling, Tvms};
+use crate::dynamics::record::Outputs;
+use crate::dynamics::simulate::{self as kernel, Method, Sampling, Tvms};
 use crate::error::GearError;
 use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
-use numpy::{IntoPyArray, PyReadonlyArray1};
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::sync::atomic::Ordering;
@@ -127,52 +128,107 @@ impl PySystem {
     }
 }
 
-/// Reads one case's arguments into the kernel's `Case` (the Python layer has validated them).
-#[allow(clippy::too_many_arguments)]
-fn case_of(
-    pinion: &PyGear,
-    wheel: &PyGear,
-    system: &PySystem,
-    crack: Option<&PyCrack>,
+/// The samples the kernel computes: t_k = k / fs for k in [first, first + count).
+#[derive(FromPyObject)]
+struct PySampling {
+    #[pyo3(attribute)]
     fs: f64,
+    #[pyo3(attribute)]
     first: u64,
+    #[pyo3(attribute)]
     count: usize,
+}
+
+/// The columns a record keeps (the Python layer maps signal names onto them).
+#[derive(FromPyObject)]
+struct PyOutputs {
+    #[pyo3(attribute)]
+    states: Vec<usize>,
+    #[pyo3(attribute)]
+    accelerations: Vec<usize>,
+    #[pyo3(attribute)]
+    mesh: Vec<usize>,
+}
+
+/// One simulation as the Python layer prepared it (`_Job` in gearsim/dynamics/simulate.py),
+/// read by attribute: `sampling` is what the kernel integrates and samples, `count` and
+/// `decimation` the record the caller keeps from it.
+#[derive(FromPyObject)]
+pub struct PyCase {
+    #[pyo3(attribute)]
+    pinion: PyGear,
+    #[pyo3(attribute)]
+    wheel: PyGear,
+    #[pyo3(attribute)]
+    system: PySystem,
+    #[pyo3(attribute)]
+    crack: Option<PyCrack>,
+    #[pyo3(attribute)]
+    sampling: PySampling,
+    #[pyo3(attribute)]
+    count: usize,
+    #[pyo3(attribute)]
+    decimation: usize,
+    #[pyo3(attribute)]
     rtol: f64,
-    atol: Option<&[f64]>,
+    #[pyo3(attribute)]
+    atol: Vec<f64>,
+    #[pyo3(attribute)]
     max_steps: u64,
-    initial_state: Option<&[f64]>,
-    method: &str,
-) -> Result<Case, GearError> {
-    let (params, tvms) = system.params()?;
-    let crack = crack.map(|c| c.spec()).transpose()?;
-    let atol: SVector<f64, 16> = match atol {
-        Some(v) if v.len() != 16 => return Err(GearError::parameter("atol", v.len() as f64, "a scalar or 16 values (one per state)")),
-        Some(v) => SVector::<f64, 16>::from_iterator(v.iter().copied()),
-        None => SVector::<f64, 16>::from_iterator(STATE_SCALE.iter().map(|s| s * rtol)),
-    };
-    let initial_state = match initial_state {
-        None => None,
-        Some(v) if v.len() != 16 || !v.iter().all(|x| x.is_finite()) => {
-            return Err(GearError::parameter("initial_state", v.len() as f64, "16 finite values"));
+    #[pyo3(attribute)]
+    initial_state: Option<Vec<f64>>,
+    #[pyo3(attribute)]
+    method: String,
+    #[pyo3(attribute)]
+    outputs: Option<PyOutputs>,
+    #[pyo3(attribute)]
+    memory_limit: f64,
+}
+
+/// Reads one case into the kernel's `Case` and checks what can be checked before running
+/// it: the options, the sample range and the memory it needs.
+fn case_of(c: &PyCase) -> Result<Case, GearError> {
+    let (params, tvms) = c.system.params()?;
+    let crack = c.crack.as_ref().map(|c| c.spec()).transpose()?;
+    let vector = |name: &'static str, v: &[f64]| {
+        if v.len() != 16 || !v.iter().all(|x| x.is_finite()) {
+            return Err(GearError::parameter(name, v.len() as f64, "16 finite values (one per state)"));
         }
-        Some(v) => Some(SVector::<f64, 16>::from_iterator(v.iter().copied())),
+        Ok(SVector::<f64, 16>::from_iterator(v.iter().copied()))
     };
-    let method = match method {
+    let atol = vector("atol", &c.atol)?;
+    let initial_state = c.initial_state.as_deref().map(|v| vector("initial_state", v)).transpose()?;
+    let method = match c.method.as_str() {
         "dop853" => MethodChoice::Dop853,
         "radau" => MethodChoice::Radau,
         "auto" => MethodChoice::Auto,
         _ => return Err(GearError::parameter("method", f64::NAN, "\"auto\", \"dop853\" or \"radau\"")),
     };
-    Ok(Case {
-        pinion: pinion.spec(),
-        wheel: wheel.spec(),
+    let outputs = match &c.outputs {
+        None => Outputs::ALL,
+        Some(o) => Outputs::select(&o.states, &o.accelerations, &o.mesh)?,
+    };
+    let decimation = match c.decimation {
+        0 => return Err(GearError::parameter("decimation", 0.0, "a factor >= 1")),
+        1 => None,
+        factor => Some(Decimation { factor, samples: c.count }),
+    };
+    let s = &c.sampling;
+    let case = Case {
+        pinion: c.pinion.spec(),
+        wheel: c.wheel.spec(),
         params,
         tvms,
         crack,
-        sampling: Sampling { fs, first, count, rtol, atol, max_steps },
+        sampling: Sampling { fs: s.fs, first: s.first, count: s.count, rtol: c.rtol, atol, max_steps: c.max_steps, outputs },
         initial_state,
         method,
-    })
+        memory_limit: c.memory_limit,
+        decimation,
+    };
+    batch::check_memory(&case)?;
+    case.sampling.end()?;
+    Ok(case)
 }
 
 fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
@@ -182,62 +238,33 @@ fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
     }
 }
 
-/// Runs one simulation; returns the record and the model summary as a dict.
+/// Checks one case as `simulate` would, without running it; returns the bytes it needs
+/// (its record and, for the measured chain, the filtering's working copies).
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, system, crack, fs, first, count, rtol, atol=None, max_steps=100_000_000, initial_state=None, method="auto"))]
-#[allow(clippy::too_many_arguments)]
-pub fn simulate<'py>(
-    py: Python<'py>,
-    pinion: PyGear,
-    wheel: PyGear,
-    system: PySystem,
-    crack: Option<PyCrack>,
-    fs: f64,
-    first: u64,
-    count: usize,
-    rtol: f64,
-    atol: Option<PyReadonlyArray1<'py, f64>>,
-    max_steps: u64,
-    initial_state: Option<PyReadonlyArray1<'py, f64>>,
-    method: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let atol = atol.map(|a| a.as_array().to_vec());
-    let z0 = initial_state.map(|a| a.as_array().to_vec());
-    let case = case_of(&pinion, &wheel, &system, crack.as_ref(), fs, first, count, rtol, atol.as_deref(), max_steps, z0.as_deref(), method)
-        .map_err(|e| to_py(py, e))?;
-    let outcome = interruptible(py, &None, |cancel| batch::run_case(&case, &|| cancel.load(Ordering::Relaxed)))?;
-    let outcome = outcome.map_err(|e| case_error(py, e))?;
-    outcome_dict(py, outcome)
+pub fn check_case(py: Python<'_>, case: PyCase) -> PyResult<f64> {
+    let case = case_of(&case).map_err(|e| to_py(py, e))?;
+    Ok(batch::memory_needed(&case))
 }
 
-/// The arguments of `simulate` for one case, as a tuple.
-#[derive(FromPyObject)]
-pub struct PyCase(
-    PyGear,
-    PyGear,
-    PySystem,
-    Option<PyCrack>,
-    f64,
-    u64,
-    usize,
-    f64,
-    Option<Vec<f64>>,
-    u64,
-    Option<Vec<f64>>,
-    String,
-);
+/// Runs one simulation; returns the record and the model summary as a dict.
+#[pyfunction]
+pub fn simulate<'py>(py: Python<'py>, case: PyCase) -> PyResult<Bound<'py, PyDict>> {
+    let case = case_of(&case).map_err(|e| to_py(py, e))?;
+    let outcome = interruptible(py, &None, |cancel| batch::run_case(&case, &|| cancel.load(Ordering::Relaxed)))?;
+    outcome_dict(py, outcome.map_err(|e| case_error(py, e))?)
+}
 
 /// Runs many simulations on rayon (all of RAYON_NUM_THREADS or the cores, or `n_threads`)
-/// with the GIL released; Ctrl-C stops them. Each case is a tuple of `simulate`'s
-/// arguments; the result holds, in order, a dict per finished case or the exception
-/// (not raised) of a failed one.
+/// with the GIL released; Ctrl-C stops them. Each case is read as `simulate` reads it; the
+/// result holds, in order, a dict per finished case or the exception (not raised) of a
+/// failed one, a case refused before running (its memory, say) included.
 #[pyfunction]
 #[pyo3(signature = (cases, n_threads=None))]
 pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option<usize>) -> PyResult<Bound<'py, PyList>> {
-    let mut prepared = Vec::with_capacity(cases.len());
-    let mut invalid = Vec::with_capacity(cases.len());
-    for PyCase(pinion, wheel, system, crack, fs, first, count, rtol, atol, max_steps, z0, method) in &cases {
-        match case_of(pinion, wheel, system, crack.as_ref(), *fs, *first, *count, *rtol, atol.as_deref(), *max_steps, z0.as_deref(), method) {
+    let mut prepared = Vec::new();
+    let mut invalid = Vec::new();
+    for case in &cases {
+        match case_of(case) {
             Ok(c) => {
                 prepared.push(c);
                 invalid.push(None);
@@ -262,17 +289,34 @@ pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option
     Ok(out)
 }
 
+/// The record as arrays (each buffer moved, not copied) and the model summary. A record
+/// that keeps some signals only has their columns, and no entry for a matrix or a mesh
+/// quantity of which it keeps nothing.
 fn outcome_dict(py: Python<'_>, o: Outcome) -> PyResult<Bound<'_, PyDict>> {
     let (rec, method) = (o.record, o.method);
     let n = rec.t.len();
+    let kept = rec.outputs;
     let d = PyDict::new(py);
     d.set_item("t", rec.t.into_pyarray(py))?;
-    d.set_item("states", rows((n, 16), rec.states)?.into_pyarray(py))?;
-    d.set_item("accelerations", rows((n, 8), rec.accelerations)?.into_pyarray(py))?;
-    d.set_item("mesh_force", rec.mesh_force.into_pyarray(py))?;
-    d.set_item("friction_force", rec.friction_force.into_pyarray(py))?;
-    d.set_item("mesh_stiffness", rec.mesh_stiffness.into_pyarray(py))?;
-    d.set_item("mesh_deflection", rec.mesh_deflection.into_pyarray(py))?;
+    if kept.state_columns() > 0 {
+        d.set_item("states", rows((n, kept.state_columns()), rec.states)?.into_pyarray(py))?;
+    }
+    if kept.acceleration_columns() > 0 {
+        d.set_item("accelerations", rows((n, kept.acceleration_columns()), rec.accelerations)?.into_pyarray(py))?;
+    }
+    for (i, (name, v)) in [
+        ("mesh_force", rec.mesh_force),
+        ("friction_force", rec.friction_force),
+        ("mesh_stiffness", rec.mesh_stiffness),
+        ("mesh_deflection", rec.mesh_deflection),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if kept.keeps_mesh(i) {
+            d.set_item(name, v.into_pyarray(py))?;
+        }
+    }
     d.set_item("initial_state", o.initial_state.iter().copied().collect::<Vec<f64>>().into_pyarray(py))?;
     d.set_item("mean_mesh_stiffness", o.mean_stiffness)?;
     d.set_item("load_torque", o.load_torque)?;

@@ -18,7 +18,7 @@ mod _core {
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
     #[pymodule_export]
-    use super::dynamics::{pair_stiffness_curve, simulate, simulate_many};
+    use super::dynamics::{check_case, pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]
     use super::stiffness::{crack_geometry, gear_geometry, iso6336, mesh_stiffness, pair_geometry, pair_stiffness};
 

@@ -48,14 +48,14 @@ def _parser() -> argparse.ArgumentParser:
 def _simulate(args: argparse.Namespace) -> None:
     from ..config import load_config
     from ..dynamics.simulate import simulate
-    from ..errors import ConfigError, ParameterError, ParameterTypeError
+    from ..errors import ConfigError, MemoryLimitError, ParameterError, ParameterTypeError
 
     cfg = load_config(args.config)
     if "duration" not in cfg.simulate:
         raise ConfigError(f"{cfg.source}: missing key [simulate] duration (s)")
     try:
         r = simulate(cfg.system, crack=cfg.crack, **cfg.simulate)
-    except (ParameterError, ParameterTypeError) as e:
+    except (ParameterError, ParameterTypeError, MemoryLimitError) as e:  # a run the file asks for that cannot be done
         raise ConfigError(f"{cfg.source}: [simulate] {e}") from None
     path = r.save(args.out)
     print(f"{path}: {len(r.t)} samples at {r.fs:g} Hz from t = {r.t[0]:g} s, method {r.method}, "

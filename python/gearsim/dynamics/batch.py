@@ -52,7 +52,7 @@ def _run(jobs: list[Any], n_threads: int | None) -> list[Response | BaseExceptio
     """Responses in case order, or the exception of each failed case (not raised)."""
     if not jobs:
         return []
-    raw = _core.simulate_many([j.arguments for j in jobs], n_threads)
+    raw = _core.simulate_many(jobs, n_threads)
     return [r if isinstance(r, BaseException) else j.finish(r) for j, r in zip(jobs, raw)]
 
 

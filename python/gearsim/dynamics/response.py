@@ -9,13 +9,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import _validate as v
+from ..errors import ParameterError, ParameterTypeError
 from ..stiffness.crack import Crack
 from .system import System
 
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["Response", "load", "COORDINATES", "SIGNALS", "STATE_SCALE"]
+__all__ = ["Response", "load", "COORDINATES", "SIGNALS", "STATE_SCALE", "ARRAYS", "Outputs", "outputs_of"]
 
 #: The eight coordinates, in the order of ``Response.states`` (then their rates).
 COORDINATES = ("theta_m", "theta_p", "theta_g", "theta_l", "x_p", "y_p", "x_g", "y_g")
@@ -24,6 +26,51 @@ COORDINATES = ("theta_m", "theta_p", "theta_g", "theta_l", "x_p", "y_p", "x_g", 
 SIGNALS = (COORDINATES + tuple(f"{c}_{k}" for c in COORDINATES for k in ("vel", "acc"))
            + ("mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection", "dte"))
 _UNITS = {"theta": "rad", "x": "m", "y": "m"}
+#: The record's columns: the states (coordinates, then rates), the accelerations, the mesh
+#: quantities; ``outputs=`` keeps a subset, in this order.
+_STATES = COORDINATES + tuple(f"{c}_vel" for c in COORDINATES)
+_ACCELERATIONS = tuple(f"{c}_acc" for c in COORDINATES)
+_MESH = ("mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection")
+_RECORD = _STATES + _ACCELERATIONS + _MESH
+#: The record's arrays: a matrix of the states, one of the accelerations, one per mesh quantity.
+ARRAYS = ("states", "accelerations") + _MESH
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """The signals a record keeps (``outputs=`` of :func:`gearsim.simulate`): their names in
+    record order, and the columns of the kernel's record they are (read by attribute by the
+    Rust core)."""
+
+    names: tuple[str, ...]
+
+    @property
+    def states(self) -> tuple[int, ...]:
+        return tuple(i for i, n in enumerate(_STATES) if n in self.names)
+
+    @property
+    def accelerations(self) -> tuple[int, ...]:
+        return tuple(i for i, n in enumerate(_ACCELERATIONS) if n in self.names)
+
+    @property
+    def mesh(self) -> tuple[int, ...]:
+        return tuple(i for i, n in enumerate(_MESH) if n in self.names)
+
+
+def outputs_of(value: object) -> Outputs | None:
+    """``outputs=`` as the signals to keep: None (every signal), one name or a sequence of
+    names from :data:`SIGNALS` (``"dte"`` is ``"mesh_deflection"``). None when every signal
+    is named, so that such a record is an ordinary one."""
+    if value is None:
+        return None
+    names = (value,) if isinstance(value, str) else value
+    if isinstance(names, (bytes, dict)) or not isinstance(names, (tuple, list)):
+        raise ParameterTypeError(f"outputs must be None, a signal name or a sequence of them, got {type(value).__name__} {value!r}")
+    if not names:
+        raise ParameterError("outputs = () is out of range: at least one signal name (None keeps every signal)")
+    kept = {"mesh_deflection" if n == "dte" else n for n in (v.choice("outputs", n, SIGNALS) for n in names)}
+    ordered = tuple(n for n in _RECORD if n in kept)
+    return None if ordered == _RECORD else Outputs(ordered)
 
 #: Typical magnitudes of the 16 states; the default absolute tolerance is rtol times these
 #: (rad, m, rad/s, m/s), which gives the dynamics spec's reference set at rtol = 1e-10.
@@ -39,6 +86,10 @@ class Response:
     coordinate ``c`` in :data:`COORDINATES` there are ``c`` (rad or m), ``c_vel`` (rad/s or
     m/s) and ``c_acc`` (rad/s^2 or m/s^2), the accelerations from the right-hand side at the
     samples (not finite differences).
+
+    A record simulated with ``outputs=`` holds only the signals named there (``outputs``
+    says which): reading another one, or the ``states`` or ``accelerations`` matrix when
+    some of its columns were left out, raises :class:`~gearsim.errors.ParameterError`.
 
     Attributes
     ----------
@@ -65,15 +116,13 @@ class Response:
         Whether the teeth separated, and touched on the back flanks, at some instant.
     stats : dict
         Solver work: right-hand-side evaluations, accepted and rejected steps, segments.
+    outputs : tuple of str or None
+        The signals kept (record order, ``dte`` as ``mesh_deflection``); None: every signal.
+    arrays : dict
+        The record's arrays (:data:`ARRAYS`) as kept: a matrix holds the kept columns only.
     """
 
     t: np.ndarray
-    states: np.ndarray
-    accelerations: np.ndarray
-    mesh_force: np.ndarray
-    friction_force: np.ndarray
-    mesh_stiffness: np.ndarray
-    mesh_deflection: np.ndarray
     system: System = field(repr=False)
     crack: Crack | None
     fs: float
@@ -88,21 +137,75 @@ class Response:
     contact_lost: bool
     back_contact: bool
     stats: dict[str, int] = field(repr=False)
+    outputs: tuple[str, ...] | None = None
+    arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+
+    def _not_kept(self, name: str) -> ParameterError:
+        kept = ", ".join(repr(n) for n in self.outputs or ())
+        if name in ("states", "accelerations"):
+            what = "every coordinate and rate" if name == "states" else "every acceleration"
+            return ParameterError(f"{name} ({what}) was not kept whole: this record was simulated with "
+                                  f"outputs=({kept}); read its signals by name, or simulate with outputs=None")
+        return ParameterError(f"{name} was not kept: this record was simulated with outputs=({kept}); "
+                              f"simulate with outputs=None (every signal) or add {name!r}")
+
+    def _array(self, name: str) -> np.ndarray:
+        a = self.arrays.get(name)
+        if a is None or (self.outputs is not None and name in ("states", "accelerations")
+                         and a.shape[1] != (16 if name == "states" else 8)):
+            raise self._not_kept(name)
+        return a
+
+    @property
+    def states(self) -> np.ndarray:
+        """The 8 coordinates then their rates, shape (n, 16)."""
+        return self._array("states")
+
+    @property
+    def accelerations(self) -> np.ndarray:
+        """Second derivatives of the 8 coordinates, shape (n, 8)."""
+        return self._array("accelerations")
+
+    @property
+    def mesh_force(self) -> np.ndarray:
+        """Normal mesh force N (N)."""
+        return self._array("mesh_force")
+
+    @property
+    def friction_force(self) -> np.ndarray:
+        """Total friction force on the pinion along x (N)."""
+        return self._array("friction_force")
+
+    @property
+    def mesh_stiffness(self) -> np.ndarray:
+        """K_t at the samples (N/m)."""
+        return self._array("mesh_stiffness")
+
+    @property
+    def mesh_deflection(self) -> np.ndarray:
+        """The mesh deflection u = R_bp theta_p - R_bg theta_g - (y_p - y_g) (m)."""
+        return self._array("mesh_deflection")
 
     def __getattr__(self, name: str) -> np.ndarray:
-        base, _, kind = name.rpartition("_")
-        if kind in ("vel", "acc") and base in COORDINATES:
-            i = COORDINATES.index(base)
-            return self.states[:, 8 + i] if kind == "vel" else self.accelerations[:, i]
-        if name in COORDINATES:
-            return self.states[:, COORDINATES.index(name)]
-        raise AttributeError(f"Response has no attribute {name!r}")
+        # the coordinate names: a column of a matrix, found among the columns kept
+        if name in _STATES:
+            matrix, names = "states", _STATES
+        elif name in _ACCELERATIONS:
+            matrix, names = "accelerations", _ACCELERATIONS
+        else:
+            raise AttributeError(f"Response has no attribute {name!r}")
+        kept = names if self.outputs is None else tuple(n for n in names if n in self.outputs)
+        if name not in kept:
+            raise self._not_kept(name)
+        return self.arrays[matrix][:, kept.index(name)]
 
     @property
     def dte(self) -> np.ndarray:
         """Dynamic transmission error along the line of action (m): the mesh deflection
         u = R_bp theta_p - R_bg theta_g - (y_p - y_g), the quantity the dead zone acts on
         (about 2.5 um at 20 N m for the paper pair: T_m / (R_bp K_mean))."""
+        if "mesh_deflection" not in self.arrays:
+            raise self._not_kept("dte")
         return self.mesh_deflection
 
     def signal(self, name: str) -> np.ndarray:
@@ -112,10 +215,11 @@ class Response:
     def to_dict(self) -> dict[str, Any]:
         """Arrays, inputs and solver statistics as plain objects (``crack`` as a dict)."""
         out = {k: getattr(self, k) for k in (
-            "t", "states", "accelerations", "mesh_force", "friction_force", "mesh_stiffness",
-            "mesh_deflection", "fs", "method", "rtol", "atol", "initial_state", "load_torque",
+            "t", "fs", "method", "rtol", "atol", "initial_state", "load_torque",
             "mean_mesh_stiffness", "mesh_damping_coefficient", "stiffness_ratio", "contact_lost", "back_contact",
             "stats")}
+        out.update(self.arrays)
+        out["outputs"] = None if self.outputs is None else list(self.outputs)
         out["system"] = self.system.to_dict()
         out["crack"] = None if self.crack is None else _crack_dict(self.crack)
         return out
@@ -142,6 +246,7 @@ class Response:
             transient=float(self.t[0]) if len(self.t) else 0.0,
             initial_state=self.initial_state,
             method=self.method,
+            outputs=self.outputs,
         )
 
     def plot(self, signal: str = "y_p_acc", ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
@@ -163,7 +268,13 @@ def load(path: str | Path) -> Response:
         meta = json.loads(str(z["meta"]))
         arrays = {k: z[k] for k in z.files if k != "meta"}
     crack = None if meta["crack"] is None else Crack(**meta["crack"])
+    outputs = meta.get("outputs")  # absent from files written before outputs=
     return Response(
+        t=arrays["t"],
+        atol=arrays["atol"],
+        initial_state=arrays["initial_state"],
+        outputs=None if outputs is None else tuple(outputs),
+        arrays={k: arrays[k] for k in ARRAYS if k in arrays},
         system=System.from_dict(meta["system"]),
         crack=crack,
         fs=meta["fs"],
@@ -176,5 +287,4 @@ def load(path: str | Path) -> Response:
         contact_lost=meta["contact_lost"],
         back_contact=meta["back_contact"],
         stats=meta["stats"],
-        **arrays,
     )

@@ -9,11 +9,13 @@ from typing import Any, Literal
 import numpy as np
 
 from .. import _core
+from .. import _memory
 from .. import _validate as v
 from ..stiffness.crack import Crack
+from ..stiffness.geometry import Gear
 from ..errors import ParameterError, ParameterTypeError
 from .system import System
-from .response import STATE_SCALE, Response
+from .response import ARRAYS, STATE_SCALE, Outputs, Response, outputs_of
 
 __all__ = ["simulate"]
 
@@ -32,6 +34,7 @@ def simulate(
     method: Literal["auto", "dop853", "radau"] = "auto",
     max_steps: int = 100_000_000,
     initial_state: np.ndarray | None = None,
+    outputs: str | tuple[str, ...] | None = None,
 ) -> Response:
     """Simulate the 8-DOF gear pair and sample it at t_k = k / fs.
 
@@ -84,10 +87,25 @@ def simulate(
     initial_state : array of 16, optional
         State at t = 0 (perturbation coordinates, SI units); default the frictionless static
         equilibrium at the mean mesh stiffness.
+    outputs : str or tuple of str, optional
+        The signals to keep, names from :data:`gearsim.dynamics.SIGNALS` (``"y_p_acc"``,
+        ``"mesh_force"``, ...); default None, every signal. The kernel then stores only
+        these (a long run of one signal takes about 1/14 of the memory of a full record, whose
+        28 signals and time take 232 bytes a sample); the values are bit for bit those of
+        a full run.
 
     Returns
     -------
     Response
+
+    Raises
+    ------
+    gearsim.errors.MemoryLimitError
+        The record (for ``output="measured"`` with its 5x oversampled solution and the
+        filtering's working copies) would exceed the memory limit of
+        :func:`gearsim.timefrequency.set_memory_limit` (default 2 GiB); checked before
+        anything is allocated. Shorten ``duration``, keep fewer signals with ``outputs=``
+        or raise the limit.
 
     Examples
     --------
@@ -99,34 +117,74 @@ def simulate(
     True
     """
     job = _prepare(system, duration, fs, crack, friction, backlash, rtol, atol, output, transient, method, max_steps,
-                   initial_state)
-    return job.finish(_core.simulate(*job.arguments))
+                   initial_state, outputs)
+    return job.finish(_core.simulate(job))
+
+
+@dataclass(frozen=True)
+class _Sampling:
+    """The samples the kernel computes: t_k = k / fs for k in [first, first + count)."""
+
+    fs: float
+    first: int
+    count: int
 
 
 @dataclass(frozen=True, eq=False)
 class _Job:
-    """One validated simulation: the arguments of ``_core.simulate`` and what turns its
-    output into a :class:`Response` (shared by :func:`simulate` and
-    :func:`gearsim.simulate_many`, so both run exactly the same computation)."""
+    """One validated simulation, handed to the Rust core as it is (read there by attribute,
+    ``PyCase`` in src/python/dynamics.rs), and what turns the core's output into a
+    :class:`Response`: shared by :func:`simulate` and :func:`gearsim.simulate_many`, so both
+    run exactly the same computation.
 
-    arguments: tuple[Any, ...]
+    ``fs``, ``first`` and ``count`` describe the record returned; ``sampling`` what the
+    kernel integrates and samples for it (for ``output="measured"``, ``decimation`` times
+    the rate, from before the record's start for the filter)."""
+
     system: System
     crack: Crack | None
     fs: float
-    rtol: float
-    atol: np.ndarray
-    output: str
     first: int
     count: int
+    rtol: float
+    atol: np.ndarray
+    max_steps: int
+    initial_state: np.ndarray | None
+    method: str
+    output: str
+    outputs: Outputs | None
+    memory_limit: float
+    sampling: _Sampling
+    decimation: int
+
+    @property
+    def pinion(self) -> Gear:
+        return self.system.pair.pinion
+
+    @property
+    def wheel(self) -> Gear:
+        return self.system.pair.wheel
 
     def finish(self, out: dict[str, Any]) -> Response:
         if self.output == "measured":
-            out = _decimate(out, self.first, self.count, self.fs, self.arguments[5])
-        return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol, **out)
+            out = _decimate(out, self.first, self.count, self.fs, self.sampling.first)
+        arrays = {k: out.pop(k) for k in ARRAYS if k in out}
+        return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
+                        outputs=None if self.outputs is None else self.outputs.names, arrays=arrays, **out)
+
+
+#: Sample counts are clamped here (about 6e13 s at 20 kHz): far above any memory limit, so
+#: the core refuses such a run by its size, and small enough for its integer arithmetic.
+_MAX_SAMPLES = 2**60
+
+
+def _samples(x: float) -> int:
+    return int(round(x)) if x < _MAX_SAMPLES else _MAX_SAMPLES
 
 
 def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=None, rtol=1e-8, atol=None,
-             output="points", transient=0.0, method="auto", max_steps=100_000_000, initial_state=None) -> _Job:
+             output="points", transient=0.0, method="auto", max_steps=100_000_000, initial_state=None,
+             outputs=None) -> _Job:
     """Validates :func:`simulate`'s arguments (same defaults) into a :class:`_Job`."""
     if not isinstance(system, System):
         raise ParameterTypeError(f"system must be a gearsim.System, got {type(system).__name__}")
@@ -163,25 +221,28 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         atol_arr = np.broadcast_to(np.asarray(atol, dtype=float), (16,)).copy() if np.ndim(atol) == 0 else np.asarray(atol, dtype=float)
         if atol_arr.shape != (16,) or not np.all(np.isfinite(atol_arr)) or np.any(atol_arr <= 0):
             raise ParameterError(f"atol = {atol!r} is out of range: a positive scalar or 16 positive values")
-    count = int(round(duration * fs))
+    count = _samples(duration * fs)
     if count < 1:
         raise ParameterError(f"duration = {duration} is out of range: at least one sample (>= {1 / fs} s)")
-    first = int(math.ceil(transient * fs - 1e-9))
+    first = int(math.ceil(transient * fs - 1e-9)) if transient * fs < _MAX_SAMPLES else _MAX_SAMPLES
+    kept = outputs_of(outputs)
     z0 = None
     if initial_state is not None:
         z0 = v.finite_array("initial_state", initial_state)
         if z0.shape != (16,):
             raise ParameterError(f"initial_state has shape {z0.shape}: expected 16 values")
     if output == "points":
-        args = (system.pair.pinion, system.pair.wheel, system, crack, fs, first, count, rtol, atol_arr, steps, z0, method)
+        q, sampling = 1, _Sampling(fs, first, count)
     else:
         # Integrated at OVERSAMPLING * fs from far enough before the record for the filter.
         q = OVERSAMPLING
         half = (len(antialias_filter(q)) - 1) // 2
         start = max(q * first - half, 0)
-        n_hi = q * (first + count - 1) + half + 1 - start
-        args = (system.pair.pinion, system.pair.wheel, system, crack, q * fs, start, n_hi, rtol, atol_arr, steps, z0, method)
-    return _Job(args, system, crack, fs, rtol, atol_arr, output, first, count)
+        sampling = _Sampling(q * fs, start, q * (first + count - 1) + half + 1 - start)
+    job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept,
+               _memory.get_memory_limit(), sampling, q)
+    _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
+    return job
 
 
 #: Oversampling of ``output="measured"``.
@@ -207,6 +268,8 @@ def _decimate(out: dict[str, Any], first: int, count: int, fs: float, start: int
     lo = q * first - half
     result = dict(out)
     for name in _FILTERED:
+        if name not in out:  # left out by outputs=
+            continue
         x = np.asarray(out[name])
         if start > lo:  # not enough solution before the record: hold the first value
             x = np.concatenate([np.repeat(x[:1], start - lo, axis=0), x])

@@ -26,7 +26,7 @@ __all__ = ["PARAMETERS"]
 _SYSTEM = tuple(f.name for f in fields(System) if f.name != "pair")
 _CRACK = {"crack_depth": "depth", "crack_angle": "angle", "crack_tooth": "tooth", "crack_gear": "gear",
           "crack_measured_from": "measured_from"}
-_SIMULATE = ("duration", "fs", "transient", "rtol", "atol", "method", "output", "max_steps")
+_SIMULATE = ("duration", "fs", "transient", "rtol", "atol", "method", "output", "max_steps", "outputs")
 _MEASURE = {"transfer_frequency": None, "transfer_damping": 0.05, "noise_level": 0.0, "noise_seed": None}
 #: Every name a sweep case may set.
 PARAMETERS = _SYSTEM + ("pinion_rpm",) + tuple(_CRACK) + _SIMULATE + tuple(_MEASURE)
@@ -109,8 +109,13 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
         crack = Crack(**{_CRACK[k]: x for k, x in params.items() if k in _CRACK})
     sim = {k: params[k] for k in _SIMULATE if k in params}
     sim.setdefault("duration", _SIM_DEFAULTS["duration"])
+    if isinstance(sim.get("outputs"), str):  # a case's value is a scalar: names separated by commas
+        sim["outputs"] = tuple(n.strip() for n in sim["outputs"].split(","))
     job = _prepare(system, crack=crack, **sim)  # validates every simulate() argument now
     features.check(job.system, job.fs, job.count)
+    if job.outputs is not None and ("mesh_deflection" if features.signal == "dte" else features.signal) not in job.outputs.names:
+        raise ParameterError(f"outputs = {params['outputs']!r} does not keep {features.signal!r}, the signal the features are "
+                             "computed from")
     meas = {k: params.get(k, d) for k, d in _MEASURE.items()}
     for name in ("transfer_frequency", "transfer_damping"):
         if meas[name] is not None:

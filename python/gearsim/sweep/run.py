@@ -55,7 +55,9 @@ def sweep(
       (rad), ``crack_tooth``, ``crack_gear``, ``crack_measured_from`` (see
       :class:`gearsim.Crack`);
     - the run: ``duration`` (s, default 0.1), ``fs`` (Hz), ``transient`` (s), ``rtol``,
-      ``method``, ``output``, ``max_steps`` (see :func:`gearsim.simulate`);
+      ``method``, ``output``, ``max_steps`` (see :func:`gearsim.simulate`), and ``outputs``,
+      the signals the kernel keeps, as one string of names separated by commas (a case's
+      value is a scalar), which must include the features' signal;
     - the measurement (see :func:`gearsim.features.measure`): ``transfer_frequency`` (Hz),
       ``transfer_damping``, ``noise_level`` (noise RMS over signal RMS) and ``noise_seed``
       (default: derived from the case, so reruns draw the same noise).
