@@ -73,7 +73,7 @@ def outputs_of(value: object) -> Outputs | None:
     return None if ordered == _RECORD else Outputs(ordered)
 
 #: Typical magnitudes of the 16 states; the default absolute tolerance is rtol times these
-#: (rad, m, rad/s, m/s), which gives the dynamics spec's reference set at rtol = 1e-10.
+#: (rad, m, rad/s, m/s), which gives the reference set of docs/integrator.md §9 at rtol = 1e-10.
 STATE_SCALE = np.array([1e-3] * 4 + [1e-5] * 4 + [1.0] * 4 + [1e-2] * 4)
 
 

@@ -38,7 +38,7 @@ def simulate(
 ) -> Response:
     """Simulate the 8-DOF gear pair and sample it at t_k = k / fs.
 
-    The model (dynamics spec): perturbation coordinates; mesh deflection
+    The model (docs/dynamics.md): perturbation coordinates; mesh deflection
     u = R_bp theta_p - R_bg theta_g - y_p + y_g; mesh force N = K(t) f(u) + C(t) u' with the
     backlash dead zone f; per-pair sliding friction reversing at the pitch point. It starts
     from the frictionless static equilibrium at the mean mesh stiffness and is integrated by
