@@ -17,7 +17,7 @@ module = -0.002 is out of range: a finite number > 0 (m)
 from __future__ import annotations
 
 __all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "ConfigError",
-           "SweepError",
+           "SweepError", "FileFormatError",
            "ValidityWarning"]
 
 
@@ -56,6 +56,14 @@ class ConfigError(ParameterError):
     """A run configuration file (``gearsim simulate CONFIG.toml``) is missing, is not valid
     TOML, or has an unknown key, a value of the wrong type or out of range; the message is one
     line naming the file and the key."""
+
+
+class FileFormatError(GearsimError, ValueError):
+    """A file given to :func:`gearsim.load` is not a gearsim result it can read: damaged or
+    truncated, not an ``.npz`` at all (a text file), an ``.npz`` without gearsim's metadata,
+    or written by a newer gearsim in a format this version does not know. The message names
+    the file, says what it is and what was expected. A missing file raises
+    ``FileNotFoundError`` as usual."""
 
 
 class SweepError(GearsimError, ValueError):

@@ -38,7 +38,7 @@ def _parser() -> argparse.ArgumentParser:
     simulate.add_argument("--out", type=Path, required=True, help="output .npz (read back with gearsim.load)")
     stiffness = sub.add_parser("stiffness", help="mesh stiffness of the gear pair of a TOML config, write an .npz")
     stiffness.add_argument("config", type=Path, help="TOML file (see gearsim.config)")
-    stiffness.add_argument("--out", type=Path, required=True, help="output .npz (numpy.load)")
+    stiffness.add_argument("--out", type=Path, required=True, help="output .npz (read back with gearsim.load)")
     from .sweep import register as register_sweep
 
     register_sweep(sub)  # gearsim sweep CONFIG.toml --store DIR [--scheduler ADDRESS]
@@ -63,7 +63,6 @@ def _simulate(args: argparse.Namespace) -> None:
 
 
 def _stiffness(args: argparse.Namespace) -> None:
-    from .._npz import save_npz
     from ..config import load_config
     from ..errors import ConfigError, ParameterError, ParameterTypeError
     from ..stiffness.mesh import mesh_stiffness
@@ -73,7 +72,7 @@ def _stiffness(args: argparse.Namespace) -> None:
         k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
     except (ParameterError, ParameterTypeError) as e:
         raise ConfigError(f"{cfg.source}: [stiffness] {e}") from None
-    out = save_npz(args.out, k.to_dict())
+    out = k.save(args.out)
     print(f"{out}: {k.total.size} points, min/mean/max {k.min:.4e}/{k.mean:.4e}/{k.max:.4e} N/m")
 
 

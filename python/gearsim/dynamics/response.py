@@ -9,7 +9,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import FileFormatError
 from ..stiffness.crack import Crack
+from ..stiffness.mesh import MeshStiffness
 from .system import System
 
 if TYPE_CHECKING:
@@ -128,7 +130,7 @@ class Response:
         content = self.to_dict()
         content["duration"] = len(self.t) / self.fs
         content["transient"] = float(self.t[0]) if len(self.t) else 0.0
-        return save_npz(path, content)
+        return save_npz(path, content, kind="response")
 
     def rerun_arguments(self) -> dict[str, Any]:
         """Keyword arguments of :func:`simulate` that reproduce this record."""
@@ -155,26 +157,67 @@ def _crack_dict(c: Crack) -> dict[str, Any]:
     return {"depth": c.depth, "angle": c.angle, "tooth": c.tooth, "gear": c.gear, "measured_from": c.measured_from}
 
 
-def load(path: str | Path) -> Response:
-    """Read a record written by :meth:`Response.save`."""
-    import json
+def load(path: str | Path) -> Response | MeshStiffness:
+    """Read a file written by :meth:`Response.save` or ``gearsim simulate`` (returns a
+    :class:`Response`), or by :meth:`gearsim.MeshStiffness.save` or ``gearsim stiffness``
+    (returns a :class:`~gearsim.MeshStiffness`); the file's ``kind`` marker says which (files
+    written before the marker existed are recognised by their content).
 
-    with np.load(Path(path), allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        arrays = {k: z[k] for k in z.files if k != "meta"}
-    crack = None if meta["crack"] is None else Crack(**meta["crack"])
-    return Response(
-        system=System.from_dict(meta["system"]),
-        crack=crack,
-        fs=meta["fs"],
-        method=meta["method"],
-        rtol=meta["rtol"],
-        load_torque=meta["load_torque"],
-        mean_mesh_stiffness=meta["mean_mesh_stiffness"],
-        mesh_damping_coefficient=meta["mesh_damping_coefficient"],
-        stiffness_ratio=meta["stiffness_ratio"],
-        contact_lost=meta["contact_lost"],
-        back_contact=meta["back_contact"],
-        stats=meta["stats"],
-        **arrays,
-    )
+    Raises
+    ------
+    FileNotFoundError
+        The file does not exist.
+    gearsim.errors.FileFormatError
+        The file is damaged or truncated, is not a gearsim ``.npz`` (a text file, an ``.npz``
+        without gearsim's metadata), or was written by a newer gearsim.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, gearsim
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), points_per_mesh=50)
+    >>> back = gearsim.load(k.save(out / "k.npz"))
+    >>> type(back).__name__, bool((back.total == k.total).all())
+    ('MeshStiffness', True)
+    >>> r = gearsim.simulate(gearsim.System.paper(), duration=0.002)
+    >>> type(gearsim.load(r.save(out / "run.npz"))).__name__
+    'Response'
+    """
+    from .._npz import read_npz
+
+    rec = read_npz(path)
+    kind = rec.kind
+    if kind is None:  # written before the kind marker: tell the two layouts by their content
+        kind = "response" if "system" in rec.meta else "mesh_stiffness" if "pair" in rec.meta else None
+    if kind == "mesh_stiffness":
+        return MeshStiffness._from_record(rec)
+    if kind != "response":
+        raise FileFormatError(f"{rec.path}: an .npz with JSON metadata but neither a simulated record nor a mesh "
+                              f"stiffness (metadata keys {', '.join(sorted(rec.meta)[:6]) or 'none'}); expected a "
+                              f"file written by Response.save or MeshStiffness.save")
+    meta, arrays = rec.meta, rec.arrays
+    try:
+        crack = None if meta["crack"] is None else Crack(**meta["crack"])
+        return Response(
+            system=System.from_dict(meta["system"]),
+            crack=crack,
+            fs=meta["fs"],
+            method=meta["method"],
+            rtol=meta["rtol"],
+            load_torque=meta["load_torque"],
+            mean_mesh_stiffness=meta["mean_mesh_stiffness"],
+            mesh_damping_coefficient=meta["mesh_damping_coefficient"],
+            stiffness_ratio=meta["stiffness_ratio"],
+            contact_lost=meta["contact_lost"],
+            back_contact=meta["back_contact"],
+            stats=meta["stats"],
+            **{k: arrays[k] for k in _RESPONSE_ARRAYS},
+        )
+    except KeyError as e:
+        raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None
+    except (TypeError, ValueError) as e:  # a parameter the current classes refuse
+        raise rec.fail(f"its parameters do not build a Response ({e})") from None
+
+
+_RESPONSE_ARRAYS = ("t", "states", "accelerations", "mesh_force", "friction_force", "mesh_stiffness",
+                    "mesh_deflection", "atol", "initial_state")

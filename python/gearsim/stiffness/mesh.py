@@ -22,6 +22,7 @@ Root models (``root_model``):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -34,6 +35,8 @@ from .geometry import GearPair
 
 if TYPE_CHECKING:
     import matplotlib.axes
+
+    from .._npz import NpzRecord
 
 __all__ = [
     "MeshStiffness",
@@ -190,11 +193,47 @@ class MeshStiffness:
             "points_per_mesh": self.points_per_mesh,
         }
 
+    def save(self, path: str | Path) -> Path:
+        """Write an ``.npz`` with every array and the inputs (the format ``gearsim stiffness``
+        writes); :func:`gearsim.load` reads it back as a :class:`MeshStiffness`. Returns the
+        file written (``.npz`` appended when missing).
+
+        Examples
+        --------
+        >>> import tempfile, gearsim
+        >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), crack=gearsim.Crack(1e-3), points_per_mesh=20)
+        >>> back = gearsim.load(k.save(tempfile.mkdtemp() + "/k"))
+        >>> back.crack == k.crack, bool((back.per_pair == k.per_pair).all())
+        (True, True)
+        """
+        from .._npz import save_npz
+
+        return save_npz(path, self.to_dict(), kind="mesh_stiffness")
+
+    @classmethod
+    def _from_record(cls, rec: NpzRecord) -> MeshStiffness:
+        """The inverse of :meth:`save`, from :func:`gearsim._npz.read_npz`'s record."""
+        from .geometry import Gear
+
+        meta, arrays = rec.meta, rec.arrays
+        try:
+            pair = GearPair(Gear(**meta["pair"]["pinion"]), Gear(**meta["pair"]["wheel"]))
+            crack = None if meta["crack"] is None else Crack(**meta["crack"])
+            return cls(pair=pair, crack=crack, root_model=meta["root_model"], points_per_mesh=meta["points_per_mesh"],
+                       **{k: arrays[k] for k in _ARRAYS})
+        except KeyError as e:
+            raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None
+        except (TypeError, ValueError) as e:  # a gear or crack the current classes refuse
+            raise rec.fail(f"its parameters do not build a MeshStiffness ({e})") from None
+
     def plot(self, ax: matplotlib.axes.Axes | None = None, **kwargs: Any) -> matplotlib.axes.Axes:
         """Total (and per-pair) stiffness against pinion angle; see :func:`gearsim.plot.plot_mesh_stiffness`."""
         from ..plot import plot_mesh_stiffness
 
         return plot_mesh_stiffness(self, ax=ax, **kwargs)
+
+
+_ARRAYS = ("angle", "total", "per_pair", "contact_position", "in_contact", "pinion_tooth", "wheel_tooth")
 
 
 def mesh_stiffness(
