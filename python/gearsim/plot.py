@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from . import _validate as v
 from .errors import ParameterError
 
 if TYPE_CHECKING:
@@ -26,12 +27,13 @@ if TYPE_CHECKING:
 
     from .dynamics.response import Response
     from .signal.peaks import MaxComponent
+    from .signal.spectrum import Spectrum
     from .signal.timefrequency import TimeFrequency
     from .signal.tsa import Decomposition
     from .stiffness.mesh import MeshStiffness, PairStiffness
     from .studies import Study
 
-__all__ = ["plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_response", "plot_spectrum",
+__all__ = ["SCALES", "plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_response", "plot_spectrum",
            "plot_waterfall", "plot_time_frequency", "plot_max_components", "plot_residual"]
 
 _SIGNAL_UNITS = {"": ("displacement", "m"), "_vel": ("velocity", "m/s"), "_acc": ("acceleration", "m/s$^2$")}
@@ -94,13 +96,39 @@ def plot_crack_family(
     *,
     x: str = "angle",
 ) -> matplotlib.axes.Axes:
-    """Several mesh-stiffness records on one axes, e.g. a growing crack (the paper's Fig. 4)."""
+    """Several mesh-stiffness records on one axes, e.g. a growing crack (the paper's Fig. 4).
+
+    Records shorter than the longest (a healthy one spans one mesh period, a cracked one a
+    revolution of the cracked gear) are repeated (:meth:`~gearsim.MeshStiffness.tile`) to
+    cover it, so every curve spans the same angle range.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import gearsim
+    >>> pair = gearsim.GearPair.paper()
+    >>> healthy = gearsim.mesh_stiffness(pair, points_per_mesh=20)
+    >>> cracked = gearsim.mesh_stiffness(pair, crack=gearsim.Crack(1e-3), points_per_mesh=20)
+    >>> ax = gearsim.plot.plot_crack_family([healthy, cracked], ["healthy", "1 mm"])
+    >>> [line.get_xdata().size for line in ax.lines]  # both over one pinion revolution
+    [500, 500]
+    """
     import matplotlib.pyplot as plt
 
+    if len(results) != len(labels):
+        raise ParameterError(f"labels has {len(labels)} entries for {len(results)} records: give one label per record")
     ax = _axes(ax)
+    longest = max((k.mesh_periods for k in results), default=0)
     colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.9, len(results)))
     for k, lab, c in zip(results, labels, colours):
+        if k.mesh_periods < longest:
+            k = k.tile(-(-longest // k.mesh_periods))  # ceil: a record that does not divide overshoots, cut by xlim
         plot_mesh_stiffness(k, ax, per_pair=False, x=x, label=lab, color=c, lw=1.1)
+    if results:
+        k0 = results[0]
+        span = longest * (1.0 if x == "mesh_periods" else 2 * np.pi / k0.pair.pinion.teeth)
+        ax.set_xlim(0.0, span)
     ax.legend(fontsize="small", ncols=2)
     return ax
 
@@ -152,47 +180,115 @@ def plot_response(
     return ax
 
 
+SCALES = ("linear", "db")
+
+
 def plot_spectrum(
-    x: np.ndarray,
-    fs: float,
+    s: Spectrum | np.ndarray,
+    fs: float | None = None,
     ax: matplotlib.axes.Axes | None = None,
     *,
     mesh_frequency: float | None = None,
     sideband_spacing: float | None = None,
+    fmin: float = 0.0,
     fmax: float | None = None,
+    scale: str = "linear",
+    reference: float | None = None,
+    dynamic_range: float = 100.0,
     unit: str = "",
     **line_kwargs: Any,
 ) -> matplotlib.axes.Axes:
-    """Single-sided amplitude spectrum (Hann window, amplitude-corrected) with optional
-    markers at the mesh harmonics and their sidebands (the paper's Figs. 6, 8, 11).
+    """A :class:`~gearsim.Spectrum` (single-sided amplitude spectrum) with optional markers at
+    the mesh harmonics and their sidebands (the paper's Figs. 6, 8, 11).
+
+    Draws the spectrum's amplitudes as they are; a raw signal with ``fs`` is first turned into
+    one by :func:`gearsim.spectrum` (periodic Hann window, amplitude-corrected), so a figure
+    and a number read off ``gearsim.spectrum`` are the same.
 
     Parameters
     ----------
-    x : array
-        Signal (its unit in ``unit`` for the axis label).
-    fs : float
-        Sampling frequency (Hz).
+    s : Spectrum or array_like
+        The spectrum, or a real signal (its unit in ``unit`` for the axis label).
+    fs : float, optional
+        Sampling frequency (Hz) of a raw signal; not with a Spectrum (it has its own).
     mesh_frequency : float, optional
-        Draw dotted lines at its harmonics.
+        Draw dotted lines at its harmonics (Hz).
     sideband_spacing : float, optional
-        Also mark the first sidebands k f_mesh +- this spacing (e.g. the pinion's 40 Hz).
+        Also mark the first sidebands k f_mesh +- this spacing (Hz; e.g. the pinion's 40 Hz).
+    fmin, fmax : float
+        Frequency band shown (Hz), default 0 to fs / 2; the amplitude axis is scaled to the
+        largest amplitude in this band, not in the whole spectrum.
+    scale : {"linear", "db"}
+        Amplitude in the signal's unit, or in dB: 20 log10(A / A_ref).
+    reference : float, optional
+        A_ref of the dB scale, in the signal's unit (e.g. 1.0 for dB re 1 m/s^2); default the
+        largest amplitude in the band, so the strongest line shown reads 0 dB.
+    dynamic_range : float
+        dB scale only: the axis spans this many dB (> 0) below the band's largest amplitude,
+        so round-off bins (-200 dB and below) do not squash the lines.
+    unit : str
+        Unit of the signal, for the axis label.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, gearsim
+    >>> t = np.arange(3000) / 20000.0
+    >>> x = np.sin(2 * np.pi * 1000.0 * t) + 1e-3 * np.sin(2 * np.pi * 1040.0 * t)
+    >>> s = gearsim.spectrum(x, 20000.0)
+    >>> ax = gearsim.plot.plot_spectrum(s, mesh_frequency=1000.0, fmax=2000.0, scale="db")
+    >>> ax.get_ylabel(), round(float(ax.get_ylim()[1]), 1)
+    ('amplitude (dB re band maximum)', 5.0)
+    >>> bool(np.array_equal(ax.lines[0].get_ydata(), 20 * np.log10(s.amplitude / s.amplitude.max())))
+    True
     """
+    from .signal.spectrum import Spectrum, spectrum
+
+    if isinstance(s, Spectrum):
+        if fs is not None:
+            raise ParameterError(f"fs = {fs!r} is not accepted with a Spectrum: it has its own (fs = {s.fs} Hz)")
+    else:
+        if fs is None:
+            raise ParameterError("fs is missing: a raw signal needs its sampling frequency (Hz); or pass a "
+                                 "gearsim.Spectrum")
+        s = spectrum(s, fs)
+    v.choice("scale", scale, SCALES)
+    lo = v.real("fmin", fmin, "a frequency >= 0 (Hz)")
+    top = s.fs / 2 if fmax is None else v.positive("fmax", fmax, "Hz")
+    if not 0 <= lo < top:
+        raise ParameterError(f"fmin = {fmin!r} is out of range: 0 <= fmin < fmax = {top} Hz")
+    band = (s.frequency >= lo) & (s.frequency <= top)
+    peak = float(s.amplitude[band].max()) if band.any() else 0.0
     ax = _axes(ax)
-    x = np.asarray(x, dtype=float) - np.mean(x)
-    w = np.hanning(len(x))
-    a = np.abs(np.fft.rfft(x * w)) * 2.0 / w.sum()
-    f = np.fft.rfftfreq(len(x), 1.0 / fs)
-    top = fmax if fmax is not None else fs / 2
-    ax.plot(f, a, **{"lw": 0.8, **line_kwargs})
+    if scale == "db":
+        ref = peak if reference is None else v.positive("reference", reference, "the signal's unit")
+        span = v.positive("dynamic_range", dynamic_range, "dB")
+        if ref <= 0:
+            raise ParameterError("scale = 'db' needs a positive reference: the band holds only zeros; pass reference=")
+        with np.errstate(divide="ignore"):  # a zero bin is -inf dB, which matplotlib leaves out
+            y = 20.0 * np.log10(s.amplitude / ref)
+        ytop = 20.0 * np.log10(peak / ref) if peak > 0 else 0.0
+        ylim = (ytop - span, ytop + 5.0)
+        label = "amplitude (dB re band maximum)" if reference is None else f"amplitude (dB re {ref:g}{f' {unit}' if unit else ''})"
+    else:
+        y = s.amplitude
+        ylim = (0.0, 1.05 * peak if peak > 0 else 1.0)
+        label = f"amplitude{f' ({unit})' if unit else ''}"
+    ax.plot(s.frequency, y, **{"lw": 0.8, **line_kwargs})
     if mesh_frequency:
         for k in range(1, int(top // mesh_frequency) + 1):
-            ax.axvline(k * mesh_frequency, color="C3", lw=0.6, ls=":", alpha=0.7)
+            if k * mesh_frequency >= lo:
+                ax.axvline(k * mesh_frequency, color="C3", lw=0.6, ls=":", alpha=0.7)
             if sideband_spacing:
                 for sgn in (-1, 1):
-                    ax.axvline(k * mesh_frequency + sgn * sideband_spacing, color="C2", lw=0.5, ls=":", alpha=0.6)
-    ax.set_xlim(0, top)
+                    f = k * mesh_frequency + sgn * sideband_spacing
+                    if lo <= f <= top:
+                        ax.axvline(f, color="C2", lw=0.5, ls=":", alpha=0.6)
+    ax.set_xlim(lo, top)
+    ax.set_ylim(*ylim)
     ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel(f"amplitude{f' ({unit})' if unit else ''}")
+    ax.set_ylabel(label)
     ax.grid(alpha=0.3)
     return ax
 
@@ -384,7 +480,7 @@ def plot_residual(
     'residual (m/s$^2$)'
     """
     fig, (a0, a1) = _panels(axes, 2, 2.5)
-    t = np.arange(d.residual.size) / d.fs
+    t = d.t
     a0.plot(t, d.residual, lw=0.7)
     if rotation_frequency:
         for k in range(int(t[-1] * rotation_frequency) + 1):
@@ -392,5 +488,5 @@ def plot_residual(
     a0.set_xlabel("time (s)")
     a0.set_ylabel(f"residual{f' ({unit})' if unit else ''}")
     a0.grid(alpha=0.3)
-    plot_spectrum(d.residual, d.fs, ax=a1, fmax=fmax, unit=unit)
+    plot_spectrum(d.spectrum("residual"), ax=a1, fmax=fmax, unit=unit)
     return fig

@@ -22,7 +22,7 @@ from ..plot import (
     plot_waterfall,
 )
 from ..signal.peaks import max_component, shock_times
-from ..signal.spectrum import spectrum
+from ..signal.spectrum import Spectrum, spectrum
 from .claims import (DETECTION_Q2, FIG4_Q2, FRICTION, LINE_OVER_FLOOR, MATERIAL, PERIOD_TOLERANCE, Claim, _increasing,
                      _on_lines, _Run, harmonic_share, spectral_floor)
 
@@ -35,6 +35,11 @@ if TYPE_CHECKING:
     from ..stiffness.iso6336 import Iso6336Stiffness
     from ..stiffness.mesh import MeshStiffness
     from ..studies import Study
+
+
+#: Amplitude scale of Fig. 11's spectrum: dB re the strongest line shown, over 60 dB. The 40 Hz sidebands
+#: stand 25-35 dB below the mesh lines, thin slivers on a linear axis; the bins between them are round-off.
+FIG11_SCALE, FIG11_RANGE_DB = "db", 60.0
 
 
 def _fig(rows: int = 1, height: float = 3.2) -> tuple[Any, Any]:
@@ -81,10 +86,10 @@ def _time_panels(run: _Run, r: Response, coordinate: str, title: str, name: str)
     return run.save(fig, name)
 
 
-def _spectrum_figure(run: _Run, x: np.ndarray, fs: float, mesh: float, title: str, name: str,
-                     sidebands: float | None = None, fmax: float | None = None) -> str:
+def _spectrum_figure(run: _Run, s: Spectrum, mesh: float, title: str, name: str) -> str:
+    """Draw the Spectrum the claim measures (figure and numbers from the same object)."""
     fig, axes = _fig(1)
-    plot_spectrum(x, fs, ax=axes[0], mesh_frequency=mesh, sideband_spacing=sidebands, fmax=fmax, unit="m/s$^2$")
+    plot_spectrum(s, ax=axes[0], mesh_frequency=mesh, unit="m/s$^2$")
     axes[0].set_title(title)
     return run.save(fig, name)
 
@@ -92,9 +97,8 @@ def _spectrum_figure(run: _Run, x: np.ndarray, fs: float, mesh: float, title: st
 def healthy_response(run: _Run, r: Response, system: System) -> None:
     mesh = system.mesh_frequency
     f5 = _time_panels(run, r, "y_p", "Fig. 5: pinion y displacement and velocity (healthy)", "fig05_pinion_y.png")
-    f6 = _spectrum_figure(run, r.y_p_acc, r.fs, mesh, "Fig. 6: pinion y acceleration spectrum (healthy)",
-                          "fig06_pinion_y_spectrum.png")
     s = spectrum(r.y_p_acc, r.fs, window="rectangular")
+    f6 = _spectrum_figure(run, s, mesh, "Fig. 6: pinion y acceleration spectrum (healthy)", "fig06_pinion_y_spectrum.png")
     band = (s.frequency > 100) & (s.frequency < 1.9 * mesh)
     harmonics = [s.at(k * mesh) for k in range(1, 6)]
     fp = system.pinion_speed / (2 * np.pi)
@@ -118,13 +122,13 @@ def friction(run: _Run, study: Study, system: System) -> None:
     r = study.responses[i]
     f7 = _time_panels(run, r, "x_p", f"Fig. 7: pinion x displacement and velocity (mu = {FRICTION})",
                       "fig07_pinion_x.png")
-    f8 = _spectrum_figure(run, r.x_p_acc, r.fs, mesh, f"Fig. 8: pinion x acceleration spectrum (mu = {FRICTION})",
+    s = spectrum(r.x_p_acc, r.fs, window="rectangular")
+    f8 = _spectrum_figure(run, s, mesh, f"Fig. 8: pinion x acceleration spectrum (mu = {FRICTION})",
                           "fig08_pinion_x_spectrum.png")
     ax = plot_waterfall(study, fmax=6000.0)
     ax.set_title("Fig. 9: pinion x acceleration spectrum against the friction coefficient")
     f9 = run.save(ax.figure, "fig09_spectrum_vs_friction.png")
     x0 = float(np.max(np.abs(study.responses[0].x_p))) if study.values[0] == 0 else float("nan")
-    s = spectrum(r.x_p_acc, r.fs, window="rectangular")
     run.claims.append(Claim(
         "friction_x_response", [f7, f8],
         "With mu = 0 there is no x vibration; with friction the x response is composed of the meshing frequency "
@@ -171,12 +175,12 @@ def cracked_response(run: _Run, r: Response, healthy: Response, growth: Study, i
     fig, axes = _fig(2, 3.0)
     plot_response(r, "y_p_acc", ax=axes[0])
     axes[0].set_xlim(r.t[0], r.t[0] + 0.1)
-    plot_spectrum(r.y_p_acc, r.fs, ax=axes[1], mesh_frequency=mesh, sideband_spacing=40.0, fmax=3500.0,
-                  unit="m/s$^2$")
+    s = spectrum(r.y_p_acc, r.fs, window="rectangular")
+    plot_spectrum(s, ax=axes[1], mesh_frequency=mesh, sideband_spacing=40.0, fmax=3500.0, unit="m/s$^2$",
+                  scale=FIG11_SCALE, dynamic_range=FIG11_RANGE_DB)
     fig.suptitle(f"Fig. 11: cracked pinion (q2 = {DETECTION_Q2 * 1e3:g} mm): y acceleration and spectrum")
     f11 = run.save(fig, "fig11_cracked_response.png")
     sb = growth.sidebands(3)
-    s = spectrum(r.y_p_acc, r.fs, window="rectangular")
     near = (np.abs(s.frequency - mesh) <= 200.0) & (np.abs(s.frequency - mesh) > 1.0)
     power = s.amplitude[near] ** 2
     share_40 = float(power[_on_lines(s, 40.0)[near]].sum() / power.sum())

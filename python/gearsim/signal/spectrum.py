@@ -37,20 +37,21 @@ class Spectrum:
         return {"frequency": self.frequency, "amplitude": self.amplitude, "fs": self.fs, "window": self.window}
 
     def plot(self, ax: matplotlib.axes.Axes | None = None, **kwargs: Any) -> matplotlib.axes.Axes:
-        """Amplitude against frequency (markers: ``mesh_frequency=``, ``sideband_spacing=``)."""
-        from ..plot import _axes
+        """Amplitude against frequency; keyword arguments as :func:`gearsim.plot.plot_spectrum`
+        (``mesh_frequency=``, ``sideband_spacing=``, ``fmin=``, ``fmax=``, ``scale="db"``, ...).
 
-        ax = _axes(ax)
-        ax.plot(self.frequency, self.amplitude, lw=0.8)
-        mesh = kwargs.get("mesh_frequency")
-        if mesh:
-            for k in range(1, int(self.frequency[-1] // mesh) + 1):
-                ax.axvline(k * mesh, color="C3", lw=0.6, ls=":")
-        ax.set_xlabel("frequency (Hz)")
-        ax.set_ylabel("amplitude")
-        ax.set_xlim(0, self.frequency[-1])
-        ax.grid(alpha=0.3)
-        return ax
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> import numpy as np, gearsim
+        >>> s = gearsim.spectrum(np.sin(2 * np.pi * 1000.0 * np.arange(2000) / 20000.0), 20000.0)
+        >>> [float(f) for f in s.plot(fmax=3000.0).get_xlim()]
+        [0.0, 3000.0]
+        """
+        from ..plot import plot_spectrum
+
+        return plot_spectrum(self, ax=ax, **kwargs)
 
 
 def spectrum(x: np.ndarray, fs: float, *, window: str = "hann", detrend: bool = True) -> Spectrum:

@@ -12,9 +12,10 @@ from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError
 from ._args import _frequencies, _one_revolution, _signal
+from .spectrum import Spectrum, spectrum
 
 if TYPE_CHECKING:
-    pass
+    import matplotlib.figure
 
 __all__ = ["TimeSynchronousAverage", "tsa", "Decomposition", "residual"]
 
@@ -86,11 +87,34 @@ class Decomposition:
 
     @property
     def t(self) -> np.ndarray:
+        """Sample times from the start of the record (s)."""
         return np.arange(self.residual.size) / self.fs
+
+    def spectrum(self, signal: str = "residual", *, window: str = "hann") -> Spectrum:
+        """The amplitude spectrum (:func:`gearsim.spectrum`) of ``signal``: "regular",
+        "residual" or "difference" (in the record's unit).
+
+        Examples
+        --------
+        >>> import numpy as np, gearsim
+        >>> t = np.arange(2000) / 20000.0
+        >>> x = np.sin(2 * np.pi * 1000 * t) + 0.01 * np.sin(2 * np.pi * 3520 * t)
+        >>> s = gearsim.residual(x, 20000.0, 1000.0, 40.0).spectrum(window="rectangular")
+        >>> round(s.at(3520.0), 6), round(s.at(1000.0), 6)
+        (0.01, 0.0)
+        """
+        v.choice("signal", signal, ("regular", "residual", "difference"))
+        return spectrum(getattr(self, signal), self.fs, window=window)
 
     def to_dict(self) -> dict[str, Any]:
         return {"regular": self.regular, "residual": self.residual, "difference": self.difference,
                 "revolutions": self.revolutions, "fs": self.fs}
+
+    def plot(self, **kwargs: Any) -> matplotlib.figure.Figure:
+        """The residual in time and frequency; see :func:`gearsim.plot.plot_residual`."""
+        from ..plot import plot_residual
+
+        return plot_residual(self, **kwargs)
 
 
 def residual(

@@ -166,6 +166,42 @@ class MeshStiffness:
         """Maximum mesh stiffness (N/m)."""
         return float(self.total.max())
 
+    @property
+    def mesh_periods(self) -> int:
+        """Mesh periods the record spans: 1 when healthy, the cracked gear's tooth count when cracked."""
+        return self.angle.size // self.points_per_mesh
+
+    def tile(self, repeats: int) -> MeshStiffness:
+        """The record repeated ``repeats`` times along the angle (it is periodic): the angle
+        continues and the tooth indices advance one tooth per mesh period, so a healthy record
+        tiled ``pair.pinion.teeth`` times covers a pinion revolution like a cracked one.
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), points_per_mesh=10).tile(25)
+        >>> k.mesh_periods, round(float(k.angle[-1] + k.angle[1]), 6)  # one pinion revolution, 2 pi
+        (25, 6.283185)
+        """
+        n = v.integer("repeats", repeats, 1)
+        if n * self.angle.size > 10_000_000:
+            raise ParameterError(f"repeats = {n} is out of range: at most {10_000_000 // self.angle.size} for a "
+                                 f"record of {self.angle.size} points (10 million points in all)")
+        periods = self.mesh_periods
+        step = periods * 2 * np.pi / self.pair.pinion.teeth  # the record's angle span
+        shift = np.repeat(np.arange(n), self.angle.size)
+
+        def teeth(a: np.ndarray, z: int) -> np.ndarray:
+            t = np.tile(a, n)
+            return np.where(t >= 0, (t + periods * shift) % z, -1)
+
+        return MeshStiffness(
+            angle=np.tile(self.angle, n) + step * shift, total=np.tile(self.total, n),
+            per_pair=np.tile(self.per_pair, n), contact_position=np.tile(self.contact_position, n),
+            in_contact=np.tile(self.in_contact, n), pinion_tooth=teeth(self.pinion_tooth, self.pair.pinion.teeth),
+            wheel_tooth=teeth(self.wheel_tooth, self.pair.wheel.teeth), pair=self.pair, crack=self.crack,
+            root_model=self.root_model, points_per_mesh=self.points_per_mesh)
+
     def time(self, pinion_rpm: float) -> np.ndarray:
         """The angle grid as time (s) at a constant pinion speed in rev/min."""
         omega = v.positive("pinion_rpm", pinion_rpm, "rev/min") * 2.0 * np.pi / 60.0
