@@ -1,5 +1,5 @@
 """Spectrum, analytic signal, TSA, residual/difference and indicators against numpy/scipy
-and hand computations (docs/signal.md §2-5)."""
+and hand computations (docs/signal.md §2-6)."""
 
 import numpy as np
 import pytest
@@ -130,6 +130,49 @@ def test_crack_raises_the_indicators_of_a_simulated_gear():
     h = gearsim.indicators(healthy.y_p_acc, healthy.fs, 1000.0, 40.0)
     c = gearsim.indicators(cracked.y_p_acc, cracked.fs, 1000.0, 40.0)
     assert c.fm4 > h.fm4 and c.sideband_energy_ratio > 10 * h.sideband_energy_ratio
+
+
+def _measured(crack, seed, transfer_frequency):
+    r = gearsim.simulate(gearsim.System.paper(), duration=0.15, transient=0.1, output="measured", crack=crack)
+    x = gearsim.features.measure(r.y_p_acc, r.fs, transfer_frequency=transfer_frequency, noise_level=0.1,
+                                 noise_seed=seed)
+    return gearsim.indicators(x, r.fs, FM, FR)
+
+
+@pytest.mark.parametrize("transfer_frequency", [None, 5000.0])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_healthy_indicators_of_a_measured_record_are_those_of_noise(seed, transfer_frequency):
+    # The difference and residual signals of a healthy record through the measurement chain are
+    # averaged Gaussian noise: FM4 and NA4 are the sample kurtosis of n = 500 points (one
+    # revolution), mean 3(n-1)/(n+1), standard deviation ~sqrt(24/n) = 0.22 (docs/signal.md,
+    # section 6). Five of them either side: a false failure once in 10^5 runs or so (the upper
+    # tail of the kurtosis is heavier, hence not four).
+    n = int(FS / FR)
+    band = 5 * np.sqrt(24 / n)
+    h = _measured(None, seed, transfer_frequency)
+    assert abs(h.fm4 - 3.0) < band and abs(h.na4 - 3.0) < band
+    c = _measured(gearsim.Crack.stage2(0.8e-3), seed, transfer_frequency)
+    assert c.fm4 > 3.0 + 20 * np.sqrt(24 / n) and c.na4 > 3.0 + 20 * np.sqrt(24 / n)
+
+
+def test_noise_free_healthy_indicators_are_kurtosis_of_round_off():
+    # why the chain is needed: without noise the healthy difference signal is FFT round-off
+    r = gearsim.simulate(gearsim.System.paper(), duration=0.15, transient=0.1, output="measured")
+    d = gearsim.residual(r.y_p_acc, r.fs, FM, FR).difference
+    assert np.std(d) < 1e-9 * np.std(r.y_p_acc)
+    assert gearsim.indicators(r.y_p_acc, r.fs, FM, FR).fm4 > 3.0 + 10 * np.sqrt(24 / 500)
+
+
+def test_transfer_path_starts_in_the_periodic_steady_state():
+    # no ring-up: the record filtered alone equals its last copy after nine earlier repeats
+    t = np.arange(3000) / FS
+    x = np.sin(2 * np.pi * 1000.0 * t) + 0.3 * np.sin(2 * np.pi * 3040.0 * t)
+    y = gearsim.features.transfer_path(x, FS, 3000.0)
+    warm = gearsim.features.transfer_path(np.tile(x, 10), FS, 3000.0)[-3000:]
+    np.testing.assert_allclose(y, warm, rtol=0, atol=1e-12 * np.abs(y).max())
+    # and the steady-state amplitude at the resonance is the input's (unit gain) from the start
+    y = gearsim.features.transfer_path(np.sin(2 * np.pi * 3000.0 * t), FS, 3000.0)
+    assert np.abs(y[:20]).max() == pytest.approx(1.0, abs=0.02)
 
 
 def test_bad_input():

@@ -1,5 +1,16 @@
 """Gear condition indicators (FM0, FM4, M6A, M8A, NA4, NB4, SER, ...) of one record; the
-kurtosis-type indicators use the Pearson convention (3 for Gaussian noise)."""
+kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). Definitions and
+sources: docs/signal.md, section 5.
+
+The healthy values (FM4 and NA4 about 3, M6A 15, M8A 105) assume a Gaussian background in the
+difference and residual signals: measurement noise. A noise-free simulated record has none:
+its time-synchronous average is an exact comb, the difference signal of a healthy gear is FFT
+round-off (RMS ~1e-10 m/s^2 on a signal of RMS ~140 m/s^2), and FM4 is the kurtosis of that
+round-off (15.7 for the paper pair's measured y acceleration), meaningless as a healthy
+baseline (docs/signal.md, section 6). Healthy baselines need the measurement chain,
+:func:`gearsim.features.measure` (a transfer path and seeded Gaussian noise). Crack-induced
+values are far above round-off and mean something without noise.
+"""
 
 from __future__ import annotations
 
@@ -17,7 +28,7 @@ __all__ = ["Indicators", "indicators"]
 
 @dataclass(frozen=True)
 class Indicators:
-    """Gear condition indicators of one record (signal spec 8.2).
+    """Gear condition indicators of one record (definitions: docs/signal.md, section 5).
 
     rms, peak, peak_to_peak, crest_factor, kurtosis
         Of the raw signal; peak = max |x|, crest factor = peak / RMS, Pearson kurtosis.
@@ -25,10 +36,15 @@ class Indicators:
         Peak-to-peak of the TSA over the sum of its mesh-harmonic amplitudes (Stewart 1977).
     fm4, m6a, m8a
         Normalised 4th, 6th and 8th moments of the difference signal (Stewart 1977; Martin
-        1989): about 3, 15 and 105 for a healthy gear.
+        1989): about 3, 15 and 105 for a healthy gear in Gaussian noise. FM4 of n noise
+        samples spreads about 3 with standard deviation ~sqrt(24 / n) (0.22 for one 500-point
+        revolution). On a noise-free simulated record the difference signal of a healthy gear
+        is round-off and these are its moments, not 3, 15 and 105 (docs/signal.md, section 6):
+        measure healthy records through :func:`gearsim.features.measure`.
     na4
         Kurtosis of the residual signal, normalised by ``baseline_variance`` when given
-        (Zakrajsek, Townsend & Decker 1993; the trended form uses the healthy run's variance).
+        (Zakrajsek, Townsend & Decker 1993; the trended form uses the healthy run's variance);
+        about 3 for a healthy gear in Gaussian noise, with the same caveat as FM4.
     nb4
         Kurtosis of the envelope of the TSA band-passed to orders Z/2..3Z/2 around the mesh
         frequency (Zakrajsek, Handschuh & Decker 1994).
@@ -72,14 +88,42 @@ def indicators(
 
     The TSA over the complete revolutions feeds FM0, FM4, M6A, M8A, NA4, NB4, the energy
     ratio and the sideband energy ratio; RMS, peak, crest factor and kurtosis are of ``x``.
+    Give a simulated record the measurement chain first (:func:`gearsim.features.measure`):
+    without noise the healthy FM4 and NA4 are kurtosis of round-off (see :class:`Indicators`).
+
+    Parameters
+    ----------
+    x : array_like
+        The record (any unit; e.g. m/s^2), at least one revolution long.
+    fs, mesh_frequency, rotation_frequency : float
+        Sampling, mesh and shaft frequency of the gear under test (Hz); the mesh frequency a
+        whole multiple of the rotation frequency.
+    sidebands : int
+        Shaft-order sidebands on each side of every mesh harmonic removed from the difference
+        signal (>= 1).
+    baseline_variance : float, optional
+        The healthy run's residual variance (signal unit^2) for the trended NA4.
 
     Examples
     --------
+    Gaussian noise has kurtosis 3:
+
     >>> import numpy as np, gearsim
     >>> x = np.random.default_rng(1).normal(size=200_000)
     >>> ci = gearsim.indicators(x, 20000.0, 1000.0, 40.0)
     >>> round(ci.kurtosis, 1)
     3.0
+
+    A healthy and a cracked pinion through the measurement chain (a 5 kHz transfer path, noise
+    of 10 % of the RMS): the healthy FM4 is near 3, the cracked one far above.
+
+    >>> system = gearsim.System.paper()
+    >>> def fm4(crack):
+    ...     r = gearsim.simulate(system, duration=0.15, transient=0.1, output="measured", crack=crack)
+    ...     x = gearsim.features.measure(r.y_p_acc, r.fs, transfer_frequency=5000.0, noise_level=0.1, noise_seed=1)
+    ...     return gearsim.indicators(x, r.fs, 1000.0, 40.0).fm4
+    >>> round(fm4(None), 1), round(fm4(gearsim.Crack.stage2(0.8e-3)), 1)
+    (2.8, 22.7)
     """
     x = _signal(x)
     fs, f = _frequencies(fs, mesh_frequency=mesh_frequency, rotation_frequency=rotation_frequency)

@@ -36,9 +36,14 @@ def band_energies(x: np.ndarray, fs: float, bands: Sequence[tuple[float, float]]
 
 def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0.05) -> np.ndarray:
     """A second-order resonance band-pass, the path from the mesh to an accelerometer:
-    H(s) = 2 zeta w s / (s^2 + 2 zeta w s + w^2), w = 2 pi ``frequency``, unit gain at the
-    resonance, discretised by the bilinear transform pre-warped at the resonance and run
-    causally from rest.
+    H(s) = 2 zeta w s / (s^2 + 2 zeta w s + w^2), w = 2 pi ``frequency`` (Hz), unit gain at
+    the resonance, discretised by the bilinear transform pre-warped at the resonance.
+
+    The filter starts in the periodic steady state of the record (as if the record had been
+    repeating: a machine running at constant speed, not an accelerometer switched on at the
+    first sample). Started from rest, its ring-up would be a once-per-record transient that
+    the time-synchronous average keeps and the difference signal turns into a large healthy
+    FM4 (docs/signal.md, section 6).
 
     Examples
     --------
@@ -46,7 +51,7 @@ def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0
     >>> from gearsim.signal import transfer_path
     >>> fs = 20000.0
     >>> t = np.arange(20000) / fs
-    >>> gain = lambda f: np.std(transfer_path(np.sin(2 * np.pi * f * t), fs, 3000.0)[5000:]) * np.sqrt(2)
+    >>> gain = lambda f: np.abs(transfer_path(np.sin(2 * np.pi * f * t), fs, 3000.0)).max()
     >>> round(float(gain(3000.0)), 3), bool(gain(300.0) < 0.05)
     (1.0, True)
     """
@@ -60,15 +65,24 @@ def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0
     a0 = c * c + 2 * zeta * w * c + w * w
     b0, b2 = 2 * zeta * w * c / a0, -2 * zeta * w * c / a0
     a1, a2 = 2 * (w * w - c * c) / a0, (c * c - 2 * zeta * w * c + w * w) / a0
+    xs = np.asarray(x, dtype=float).tolist()
+
     # Direct form II transposed; a Python loop is fine for the record lengths of a sweep.
-    y = np.empty(len(x))
-    s1 = s2 = 0.0
-    for k, xk in enumerate(np.asarray(x, dtype=float).tolist()):
-        yk = b0 * xk + s1
-        s1 = s2 - a1 * yk
-        s2 = b2 * xk - a2 * yk
-        y[k] = yk
-    return y
+    def run(s1: float, s2: float) -> tuple[np.ndarray, float, float]:
+        y = np.empty(len(xs))
+        for k, xk in enumerate(xs):
+            yk = b0 * xk + s1
+            s1 = s2 - a1 * yk
+            s2 = b2 * xk - a2 * yk
+            y[k] = yk
+        return y, s1, s2
+
+    _, e1, e2 = run(0.0, 0.0)
+    # The state evolves as s' = A s + B x, so after the record s_N = A^N s_0 + (s_N from rest);
+    # the periodic steady state has s_N = s_0.
+    a = np.array([[-a1, 1.0], [-a2, 0.0]])
+    s0 = np.linalg.solve(np.eye(2) - np.linalg.matrix_power(a, len(xs)), np.array([e1, e2]))
+    return run(float(s0[0]), float(s0[1]))[0]
 
 
 def measure(x: np.ndarray, fs: float, *, transfer_frequency: float | None = None, transfer_damping: float = 0.05,
