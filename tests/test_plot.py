@@ -96,6 +96,21 @@ def test_db_makes_the_sidebands_visible(cracked):
     assert (db - lo) / (hi - lo) > 0.3
 
 
+def test_spectrum_db():
+    s = gearsim.spectrum(np.r_[np.zeros(10), np.sin(np.arange(190.0))], FS, window="rectangular")
+    with np.errstate(divide="ignore"):
+        np.testing.assert_array_equal(s.db(), 20 * np.log10(s.amplitude / s.amplitude.max()))
+        np.testing.assert_array_equal(s.db(2.0), 20 * np.log10(s.amplitude / 2.0))
+    assert np.max(s.db()) == 0.0
+    for bad, error in ((0.0, ParameterError), (-1.0, ParameterError), (float("nan"), ParameterError),
+                       ("1", ParameterTypeError)):
+        with pytest.raises(error, match="reference"):
+            s.db(bad)
+    with pytest.raises(ParameterError, match="the spectrum holds only zeros"):
+        gearsim.spectrum(np.zeros(100), FS).db()
+    assert np.all(np.isneginf(gearsim.spectrum(np.zeros(100), FS).db(1.0)))
+
+
 @pytest.mark.parametrize("scale", ["dB", "log", "", None, 1])
 def test_bad_scale_names_the_choices(scale):
     with pytest.raises(ParameterError, match=r"scale = .* is not one of 'linear', 'db'"):

@@ -266,8 +266,7 @@ def plot_spectrum(
         span = v.positive("dynamic_range", dynamic_range, "dB")
         if ref <= 0:
             raise ParameterError("scale = 'db' needs a positive reference: the band holds only zeros; pass reference=")
-        with np.errstate(divide="ignore"):  # a zero bin is -inf dB, which matplotlib leaves out
-            y = 20.0 * np.log10(s.amplitude / ref)
+        y = s.db(ref)  # a zero bin is -inf dB, which matplotlib leaves out
         ytop = 20.0 * np.log10(peak / ref) if peak > 0 else 0.0
         ylim = (ytop - span, ytop + 5.0)
         label = "amplitude (dB re band maximum)" if reference is None else f"amplitude (dB re {ref:g}{f' {unit}' if unit else ''})"

@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import _core
 from .. import _validate as v
+from ..errors import ParameterError
 from ._args import _frequencies, _signal
 
 if TYPE_CHECKING:
@@ -32,6 +33,30 @@ class Spectrum:
     def at(self, f: float) -> float:
         """Amplitude of the bin nearest to ``f`` (Hz)."""
         return float(self.amplitude[int(np.argmin(np.abs(self.frequency - f)))])
+
+    def db(self, reference: float | None = None) -> np.ndarray:
+        """Amplitudes in dB: 20 log10(amplitude / ``reference``), the reference in the signal's
+        unit (e.g. 1.0 for dB re 1 m/s^2); default the largest amplitude (0 dB). A zero bin is
+        -inf dB.
+
+        Examples
+        --------
+        >>> import numpy as np, gearsim
+        >>> t = np.arange(2000) / 20000.0
+        >>> s = gearsim.spectrum(10.0 * np.sin(2 * np.pi * 1000.0 * t) + 0.1 * np.sin(2 * np.pi * 3000.0 * t), 20000.0)
+        >>> round(float(s.db()[300]), 6), round(float(s.db(reference=1.0)[100]), 6)  # 3000 Hz re max, 1000 Hz re 1
+        (-40.0, 20.0)
+        """
+        if reference is None:
+            ref = float(self.amplitude.max()) if self.amplitude.size else 0.0
+            if not ref > 0:
+                raise ParameterError("reference is needed: the spectrum holds only zeros, so it has no maximum to "
+                                     "refer dB to")
+        else:
+            ref = v.positive("reference", reference, "the signal's unit")
+        with np.errstate(divide="ignore"):
+            out: np.ndarray = 20.0 * np.log10(self.amplitude / ref)
+        return out
 
     def to_dict(self) -> dict[str, Any]:
         return {"frequency": self.frequency, "amplitude": self.amplitude, "fs": self.fs, "window": self.window}
