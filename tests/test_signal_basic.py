@@ -144,8 +144,8 @@ def _measured(crack, seed, transfer_frequency):
 def test_healthy_indicators_of_a_measured_record_are_those_of_noise(seed, transfer_frequency):
     # The difference and residual signals of a healthy record through the measurement chain are
     # averaged Gaussian noise: FM4 and NA4 are the sample kurtosis of n = 500 points (one
-    # revolution), mean 3(n-1)/(n+1), standard deviation ~sqrt(24/n) = 0.22 (docs/signal.md,
-    # section 6). Five of them either side: a false failure once in 10^5 runs or so (the upper
+    # revolution), mean 3(n-1)/(n+1), standard deviation ~sqrt(24/n) = 0.22 (docs/signal.md
+    # §6). Five of them either side: a false failure once in 10^5 runs or so (the upper
     # tail of the kurtosis is heavier, hence not four).
     n = int(FS / FR)
     band = 5 * np.sqrt(24 / n)

@@ -1,13 +1,13 @@
 """Gear condition indicators (FM0, FM4, M6A, M8A, NA4, NB4, SER, ...) of one record; the
 kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). Definitions and
-sources: docs/signal.md, section 5.
+sources: docs/signal.md §5.
 
 The healthy values (FM4 and NA4 about 3, M6A 15, M8A 105) assume a Gaussian background in the
 difference and residual signals: measurement noise. A noise-free simulated record has none:
 its time-synchronous average is an exact comb, the difference signal of a healthy gear is FFT
 round-off (RMS ~1e-10 m/s^2 on a signal of RMS ~140 m/s^2), and FM4 is the kurtosis of that
 round-off (15.7 for the paper pair's measured y acceleration), meaningless as a healthy
-baseline (docs/signal.md, section 6). Healthy baselines need the measurement chain,
+baseline (docs/signal.md §6). Healthy baselines need the measurement chain,
 :func:`gearsim.features.measure` (a transfer path and seeded Gaussian noise). Crack-induced
 values are far above round-off and mean something without noise.
 """
@@ -28,7 +28,7 @@ __all__ = ["Indicators", "indicators"]
 
 @dataclass(frozen=True)
 class Indicators:
-    """Gear condition indicators of one record (definitions: docs/signal.md, section 5).
+    """Gear condition indicators of one record (definitions: docs/signal.md §5).
 
     rms, peak, peak_to_peak, crest_factor, kurtosis
         Of the raw signal; peak = max |x|, crest factor = peak / RMS, Pearson kurtosis.
@@ -39,7 +39,7 @@ class Indicators:
         1989): about 3, 15 and 105 for a healthy gear in Gaussian noise. FM4 of n noise
         samples spreads about 3 with standard deviation ~sqrt(24 / n) (0.22 for one 500-point
         revolution). On a noise-free simulated record the difference signal of a healthy gear
-        is round-off and these are its moments, not 3, 15 and 105 (docs/signal.md, section 6):
+        is round-off and these are its moments, not 3, 15 and 105 (docs/signal.md §6):
         measure healthy records through :func:`gearsim.features.measure`.
     na4
         Kurtosis of the residual signal, normalised by ``baseline_variance`` when given

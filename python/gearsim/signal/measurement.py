@@ -43,7 +43,7 @@ def transfer_path(x: np.ndarray, fs: float, frequency: float, damping: float = 0
     repeating: a machine running at constant speed, not an accelerometer switched on at the
     first sample). Started from rest, its ring-up would be a once-per-record transient that
     the time-synchronous average keeps and the difference signal turns into a large healthy
-    FM4 (docs/signal.md, section 6).
+    FM4 (docs/signal.md §6).
 
     Examples
     --------
