@@ -22,6 +22,7 @@ Root models (``root_model``):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -34,6 +35,8 @@ from .geometry import GearPair
 
 if TYPE_CHECKING:
     import matplotlib.axes
+
+    from .._npz import NpzRecord
 
 __all__ = [
     "MeshStiffness",
@@ -163,6 +166,42 @@ class MeshStiffness:
         """Maximum mesh stiffness (N/m)."""
         return float(self.total.max())
 
+    @property
+    def mesh_periods(self) -> int:
+        """Mesh periods the record spans: 1 when healthy, the cracked gear's tooth count when cracked."""
+        return self.angle.size // self.points_per_mesh
+
+    def tile(self, repeats: int) -> MeshStiffness:
+        """The record repeated ``repeats`` times along the angle (it is periodic): the angle
+        continues and the tooth indices advance one tooth per mesh period, so a healthy record
+        tiled ``pair.pinion.teeth`` times covers a pinion revolution like a cracked one.
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), points_per_mesh=10).tile(25)
+        >>> k.mesh_periods, round(float(k.angle[-1] + k.angle[1]), 6)  # one pinion revolution, 2 pi
+        (25, 6.283185)
+        """
+        n = v.integer("repeats", repeats, 1)
+        if n * self.angle.size > 10_000_000:
+            raise ParameterError(f"repeats = {n} is out of range: at most {10_000_000 // self.angle.size} for a "
+                                 f"record of {self.angle.size} points (10 million points in all)")
+        periods = self.mesh_periods
+        step = periods * 2 * np.pi / self.pair.pinion.teeth  # the record's angle span
+        shift = np.repeat(np.arange(n), self.angle.size)
+
+        def teeth(a: np.ndarray, z: int) -> np.ndarray:
+            t = np.tile(a, n)
+            return np.where(t >= 0, (t + periods * shift) % z, -1)
+
+        return MeshStiffness(
+            angle=np.tile(self.angle, n) + step * shift, total=np.tile(self.total, n),
+            per_pair=np.tile(self.per_pair, n), contact_position=np.tile(self.contact_position, n),
+            in_contact=np.tile(self.in_contact, n), pinion_tooth=teeth(self.pinion_tooth, self.pair.pinion.teeth),
+            wheel_tooth=teeth(self.wheel_tooth, self.pair.wheel.teeth), pair=self.pair, crack=self.crack,
+            root_model=self.root_model, points_per_mesh=self.points_per_mesh)
+
     def time(self, pinion_rpm: float) -> np.ndarray:
         """The angle grid as time (s) at a constant pinion speed in rev/min."""
         omega = v.positive("pinion_rpm", pinion_rpm, "rev/min") * 2.0 * np.pi / 60.0
@@ -190,11 +229,47 @@ class MeshStiffness:
             "points_per_mesh": self.points_per_mesh,
         }
 
+    def save(self, path: str | Path) -> Path:
+        """Write an ``.npz`` with every array and the inputs (the format ``gearsim stiffness``
+        writes); :func:`gearsim.load` reads it back as a :class:`MeshStiffness`. Returns the
+        file written (``.npz`` appended when missing).
+
+        Examples
+        --------
+        >>> import tempfile, gearsim
+        >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), crack=gearsim.Crack(1e-3), points_per_mesh=20)
+        >>> back = gearsim.load(k.save(tempfile.mkdtemp() + "/k"))
+        >>> back.crack == k.crack, bool((back.per_pair == k.per_pair).all())
+        (True, True)
+        """
+        from .._npz import save_npz
+
+        return save_npz(path, self.to_dict(), kind="mesh_stiffness")
+
+    @classmethod
+    def _from_record(cls, rec: NpzRecord) -> MeshStiffness:
+        """The inverse of :meth:`save`, from :func:`gearsim._npz.read_npz`'s record."""
+        from .geometry import Gear
+
+        meta, arrays = rec.meta, rec.arrays
+        try:
+            pair = GearPair(Gear(**meta["pair"]["pinion"]), Gear(**meta["pair"]["wheel"]))
+            crack = None if meta["crack"] is None else Crack(**meta["crack"])
+            return cls(pair=pair, crack=crack, root_model=meta["root_model"], points_per_mesh=meta["points_per_mesh"],
+                       **{k: arrays[k] for k in _ARRAYS})
+        except KeyError as e:
+            raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None
+        except (TypeError, ValueError) as e:  # a gear or crack the current classes refuse
+            raise rec.fail(f"its parameters do not build a MeshStiffness ({e})") from None
+
     def plot(self, ax: matplotlib.axes.Axes | None = None, **kwargs: Any) -> matplotlib.axes.Axes:
         """Total (and per-pair) stiffness against pinion angle; see :func:`gearsim.plot.plot_mesh_stiffness`."""
         from ..plot import plot_mesh_stiffness
 
         return plot_mesh_stiffness(self, ax=ax, **kwargs)
+
+
+_ARRAYS = ("angle", "total", "per_pair", "contact_position", "in_contact", "pinion_tooth", "wheel_tooth")
 
 
 def mesh_stiffness(
