@@ -8,5 +8,5 @@ from .geometry import Gear, GearPair
 from .iso6336 import Iso6336Stiffness, iso6336_stiffness
 from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
 
-__all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "MeshStiffness", "PairStiffness", "mesh_stiffness",
+__all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
            "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness"]
