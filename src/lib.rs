@@ -2,6 +2,7 @@
 pub mod dynamics;
 pub mod error;
 pub mod ode;
+pub mod options;
 pub mod stiffness;
 mod python;
 pub mod signal;

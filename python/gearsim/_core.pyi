@@ -17,6 +17,10 @@ __all__ = [
     "stransform",
     "tsa",
     "build_profile",
+    "check_crack",
+    "check_gear",
+    "check_system",
+    "options",
     "crack_geometry",
     "gear_geometry",
     "iso6336",
@@ -120,6 +124,12 @@ class _SystemLike(Protocol):
     def root_model(self) -> str: ...
 
 def build_profile() -> str: ...
+def options() -> dict[str, tuple[str, ...]]: ...  # every string option: {parameter: valid names}
+def check_gear(gear: _GearLike) -> list[str]: ...  # raises on a bad range; returns warnings
+def check_crack(crack: _CrackLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None) -> None: ...
+def check_system(
+    system: _SystemLike, pinion: _GearLike, wheel: _GearLike, crack: _CrackLike | None = None
+) -> list[str]: ...  # raises on a bad option or range; returns warnings
 def simulate(
     pinion: _GearLike,
     wheel: _GearLike,

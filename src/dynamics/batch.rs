@@ -7,17 +7,19 @@ use super::model::State;
 use super::params::DynamicsParams;
 use super::simulate::{self as kernel, Method, Record, Sampling, SimulationError, Tvms};
 use crate::error::GearError;
+use crate::options::options;
 use crate::stiffness::crack::CrackSpec;
 use crate::stiffness::geometry::GearSpec;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// The integrator as asked for: `Auto` picks Radau when the linearised model is stiff.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MethodChoice {
-    Auto,
-    Dop853,
-    Radau,
+options! {
+    /// The integrator as asked for: `Auto` picks Radau when the linearised model is stiff.
+    pub enum MethodChoice as "method" {
+        Auto = "auto",
+        Dop853 = "dop853",
+        Radau = "radau",
+    }
 }
 
 /// Everything one simulation needs.
@@ -157,5 +159,26 @@ mod tests {
         let cases = vec![case(20.0, 0.0); 4];
         let out = simulate_many(&cases, &AtomicBool::new(true));
         assert!(out.iter().all(|r| matches!(r, Err(CaseError::Model(GearError::Cancelled)))));
+    }
+
+    #[test]
+    fn a_crack_needs_the_potential_energy_model() {
+        let crack = CrackSpec { gear: crate::stiffness::crack::CrackedGear::Pinion, tooth: 0, angle: 0.7, size: crate::stiffness::crack::CrackSize::Depth(1e-3) };
+        let root = crate::stiffness::tooth::RootModel::Block;
+        for kind in [super::super::simulate::TvmsModel::Rectangular, super::super::simulate::TvmsModel::Constant] {
+            let tvms = Tvms::new(kind, root, 2.3e8).unwrap();
+            let e = tvms.check_crack(Some(&crack)).unwrap_err();
+            assert_eq!(e.to_string(), format!("tvms = '{kind}' has no crack model: a crack needs tvms = 'potential_energy'"));
+            assert_eq!(tvms.check_crack(None), Ok(()));
+            // the kernel's own path refuses it with the same error
+            let mut c = case(20.0, 0.0);
+            c.tvms = tvms;
+            c.crack = Some(crack);
+            assert_eq!(run_case(&c, &|| false).unwrap_err(), CaseError::Model(e));
+        }
+        let pe = Tvms::new(super::super::simulate::TvmsModel::PotentialEnergy, root, 2.3e8).unwrap();
+        assert_eq!(pe.check_crack(Some(&crack)), Ok(()));
+        let e = Tvms::new(super::super::simulate::TvmsModel::Rectangular, root, -1.0).unwrap_err();
+        assert_eq!(e.to_string(), "rectangular_pair_stiffness = -1.0 is out of range: a finite number > 0 (N/m)");
     }
 }

@@ -4,8 +4,9 @@
 
 use super::curve::StiffnessCurve;
 use super::model::{GearModel, MeshState, Mode, State};
-use super::params::{DynamicsParams, FrictionSplit, Load};
+use super::params::{DynamicsParams, FrictionSplit, LeverRadius, Load};
 use crate::error::{GearError, Result};
+use crate::options::options;
 use crate::ode::dop853::Dop853;
 use crate::ode::radau::Radau;
 use crate::ode::{OdeError, Options, SegmentSolver, Stats};
@@ -15,6 +16,15 @@ use crate::stiffness::mesh::PairModel;
 use crate::stiffness::quadrature::GaussLegendre;
 use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
+
+options! {
+    /// Which stiffness model `Tvms` is, by name (the data it carries aside).
+    pub enum TvmsModel as "tvms" {
+        PotentialEnergy = "potential_energy",
+        Rectangular = "rectangular",
+        Constant = "constant",
+    }
+}
 
 /// Where the pair stiffness comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +36,46 @@ pub enum Tvms {
     /// A constant mesh stiffness equal to the healthy potential-energy mean (the linear
     /// time-invariant reference model: natural frequencies, energy and rest tests).
     Constant(RootModel),
+}
+
+impl Tvms {
+    /// The model `kind` with the root model of the potential-energy engine and the pair
+    /// stiffness of the rectangular model (N/m, checked whichever model is chosen, so a bad
+    /// value cannot wait for the day the model is switched).
+    pub fn new(kind: TvmsModel, root: RootModel, rectangular_pair_stiffness: f64) -> Result<Self> {
+        let k = rectangular_pair_stiffness;
+        if !(k.is_finite() && k > 0.0) {
+            return Err(GearError::parameter("rectangular_pair_stiffness", k, "a finite number > 0 (N/m)"));
+        }
+        Ok(match kind {
+            TvmsModel::PotentialEnergy => Tvms::PotentialEnergy(root),
+            TvmsModel::Rectangular => Tvms::Rectangular(k),
+            TvmsModel::Constant => Tvms::Constant(root),
+        })
+    }
+
+    pub fn kind(&self) -> TvmsModel {
+        match self {
+            Tvms::PotentialEnergy(_) => TvmsModel::PotentialEnergy,
+            Tvms::Rectangular(_) => TvmsModel::Rectangular,
+            Tvms::Constant(_) => TvmsModel::Constant,
+        }
+    }
+
+    /// Only the potential-energy engine models a cracked tooth: the rectangular and constant
+    /// models have no tooth geometry to crack. Every path that combines a crack with a
+    /// stiffness model (simulate, simulate_many, the stiffness curve, the Python checks)
+    /// goes through here.
+    pub fn check_crack(&self, crack: Option<&CrackSpec>) -> Result<()> {
+        match (self.kind(), crack) {
+            (TvmsModel::PotentialEnergy, _) | (_, None) => Ok(()),
+            (kind, Some(_)) => Err(GearError::Unsupported {
+                name: TvmsModel::PARAMETER,
+                value: kind.name(),
+                reason: format!("has no crack model: a crack needs tvms = '{}'", TvmsModel::PotentialEnergy.name()),
+            }),
+        }
+    }
 }
 
 /// Typical magnitudes of the 16 states (rad, m, rad/s, m/s): atol = rtol * scale gives the
@@ -42,6 +92,8 @@ pub fn build_model(
     tvms: Tvms,
     crack: Option<CrackSpec>,
 ) -> Result<GearModel> {
+    params.validate()?;
+    tvms.check_crack(crack.as_ref())?;
     let root = match tvms {
         Tvms::PotentialEnergy(r) | Tvms::Constant(r) => r,
         Tvms::Rectangular(_) => RootModel::Block,
@@ -49,9 +101,6 @@ pub fn build_model(
     let pair = PairModel::new(pinion, wheel, root, crack)?;
     let g = pair.geometry;
     let (lo, hi) = (g.contact_start, g.contact_end);
-    if crack.is_some() && !matches!(tvms, Tvms::PotentialEnergy(_)) {
-        return Err(GearError::Geometry("a crack needs the potential-energy TVMS (tvms=\"potential_energy\")".into()));
-    }
     let (healthy, cracked) = match tvms {
         Tvms::PotentialEnergy(_) | Tvms::Constant(_) => (
             StiffnessCurve::from_model(&pair, false)?,
@@ -59,7 +108,7 @@ pub fn build_model(
         ),
         Tvms::Rectangular(k) => (StiffnessCurve::constant(k, lo, hi), None),
     };
-    let (r_p, r_g) = if params.pitch_radius_lever {
+    let (r_p, r_g) = if params.radius == LeverRadius::Pitch {
         (g.pinion.pitch_radius, g.wheel.pitch_radius)
     } else {
         (g.pinion.base_radius, g.wheel.base_radius)

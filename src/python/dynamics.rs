@@ -5,13 +5,12 @@
 use super::errors::to_py;
 use super::stiffness::{PyCrack, PyGear};
 use crate::dynamics::curve::StiffnessCurve;
-use crate::dynamics::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
+use crate::dynamics::params::DynamicsParams;
 use super::signal::{interruptible, pool};
 use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
 use crate::dynamics::simulate::{self as kernel, Method, STATE_SCALE, Sampling, Tvms};
 use crate::error::GearError;
 use crate::ode::OdeError;
-use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1};
@@ -76,16 +75,10 @@ pub struct PySystem {
     root_model: String,
 }
 
-fn option<T: Copy>(name: &'static str, value: &str, options: &[(&str, T)]) -> Result<T, GearError> {
-    options
-        .iter()
-        .find(|(k, _)| *k == value)
-        .map(|(_, v)| *v)
-        .ok_or_else(|| GearError::parameter(name, f64::NAN, format!("one of {:?}", options.iter().map(|o| o.0).collect::<Vec<_>>())))
-}
-
 impl PySystem {
-    fn params(&self) -> Result<(DynamicsParams, Tvms), GearError> {
+    /// The kernel's parameters; the option strings are parsed by their enums, which name the
+    /// valid choices when one is not.
+    pub(super) fn params(&self) -> Result<(DynamicsParams, Tvms), GearError> {
         let p = DynamicsParams {
             pinion_mass: self.pinion_mass,
             wheel_mass: self.wheel_mass,
@@ -101,31 +94,17 @@ impl PySystem {
             load_coupling_damping: self.load_coupling_damping,
             motor_torque: self.motor_torque,
             pinion_speed: self.pinion_speed,
-            mesh_damping: option(
-                "mesh_damping",
-                &self.mesh_damping,
-                &[("proportional", MeshDamping::Proportional), ("constant", MeshDamping::Constant), ("sqrt", MeshDamping::Sqrt)],
-            )?,
+            mesh_damping: self.mesh_damping.parse()?,
             mesh_damping_ratio: self.mesh_damping_ratio,
             friction_coefficient: self.friction_coefficient,
-            friction_split: option(
-                "friction_split",
-                &self.friction_split,
-                &[("stiffness", FrictionSplit::Stiffness), ("equal", FrictionSplit::Equal), ("single", FrictionSplit::Single)],
-            )?,
+            friction_split: self.friction_split.parse()?,
             backlash: self.backlash,
             contact_gated_damping: self.contact_gated_damping,
-            deadzone: option("deadzone_on", &self.deadzone_on, &[("full", DeadZone::Full), ("torsional", DeadZone::Torsional)])?,
-            pitch_radius_lever: option("radius", &self.radius, &[("base", false), ("pitch", true)])?,
-            load: option("load", &self.load, &[("balanced", Load::Balanced), ("viscous", Load::Viscous)])?,
+            deadzone: self.deadzone_on.parse()?,
+            radius: self.radius.parse()?,
+            load: self.load.parse()?,
         };
-        let root = option("root_model", &self.root_model, &[("block", RootModel::Block), ("tian", RootModel::Tian)])?;
-        let tvms = option("tvms", &self.tvms, &[("potential_energy", 0u8), ("rectangular", 1u8), ("constant", 2u8)])?;
-        let tvms = match tvms {
-            0 => Tvms::PotentialEnergy(root),
-            1 => Tvms::Rectangular(self.rectangular_pair_stiffness),
-            _ => Tvms::Constant(root),
-        };
+        let tvms = Tvms::new(self.tvms.parse()?, self.root_model.parse()?, self.rectangular_pair_stiffness)?;
         Ok((p, tvms))
     }
 }
@@ -165,23 +144,18 @@ fn case_of(
     let (params, tvms) = system.params()?;
     let crack = crack.map(|c| c.spec()).transpose()?;
     let atol: SVector<f64, 16> = match atol {
-        Some(v) if v.len() != 16 => return Err(GearError::parameter("atol", v.len() as f64, "a scalar or 16 values (one per state)")),
+        Some(v) if v.len() != 16 => return Err(GearError::count("atol", v.len(), "a scalar or 16 values (one per state)")),
         Some(v) => SVector::<f64, 16>::from_iterator(v.iter().copied()),
         None => SVector::<f64, 16>::from_iterator(STATE_SCALE.iter().map(|s| s * rtol)),
     };
     let initial_state = match initial_state {
         None => None,
         Some(v) if v.len() != 16 || !v.iter().all(|x| x.is_finite()) => {
-            return Err(GearError::parameter("initial_state", v.len() as f64, "16 finite values"));
+            return Err(GearError::count("initial_state", v.len(), "16 finite values"));
         }
         Some(v) => Some(SVector::<f64, 16>::from_iterator(v.iter().copied())),
     };
-    let method = match method {
-        "dop853" => MethodChoice::Dop853,
-        "radau" => MethodChoice::Radau,
-        "auto" => MethodChoice::Auto,
-        _ => return Err(GearError::parameter("method", f64::NAN, "\"auto\", \"dop853\" or \"radau\"")),
-    };
+    let method: MethodChoice = method.parse()?;
     Ok(Case {
         pinion: pinion.spec(),
         wheel: wheel.spec(),

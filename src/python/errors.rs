@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 
 pub fn to_py(py: Python<'_>, e: GearError) -> PyErr {
     let class = match e {
-        GearError::Parameter { .. } => "ParameterError",
+        GearError::Parameter { .. } | GearError::Choice { .. } | GearError::Unsupported { .. } => "ParameterError",
         GearError::Geometry(_) => "GeometryError",
         GearError::Memory(_) => "MemoryLimitError",
         GearError::Cancelled => return pyo3::exceptions::PyKeyboardInterrupt::new_err("cancelled"),

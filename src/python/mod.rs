@@ -1,6 +1,7 @@
 //! pyo3 bindings: the only place that knows about Python. One file per domain.
 use pyo3::prelude::*;
 
+mod checks;
 mod dynamics;
 mod errors;
 mod signal;
@@ -12,6 +13,8 @@ mod _core {
 
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
+    #[pymodule_export]
+    use super::checks::{check_crack, check_gear, check_system, options};
     #[pymodule_export]
     use super::dynamics::{pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]

@@ -27,7 +27,7 @@ pub fn amplitude_spectrum<'py>(
     detrend: bool,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
     let v = x.as_array().to_vec();
-    let w = spectrum::Window::parse(window).map_err(|e| to_py(py, e))?;
+    let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
     let (f, a) = py.detach(|| spectrum::amplitude_spectrum(&v, fs, w, detrend)).map_err(|e| to_py(py, e))?;
     Ok((f.into_pyarray(py), a.into_pyarray(py)))
 }
@@ -185,7 +185,7 @@ pub fn spwvd<'py>(
         },
     };
     if last_row < first_row {
-        return Err(to_py(py, crate::error::GearError::parameter("last_row", last_row as f64, format!("a row >= first_row = {first_row}"))));
+        return Err(to_py(py, crate::error::GearError::count("last_row", last_row, format!("a row >= first_row = {first_row}"))));
     }
     let (cols, freqs) = tfr::spwvd_axes(kernel.x.len(), fs, &kernel.options);
     let p = pool(n_threads)?;
@@ -229,7 +229,7 @@ pub fn stransform<'py>(
     single: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     if hi < lo {
-        return Err(to_py(py, crate::error::GearError::parameter("hi", hi as f64, format!("a row >= lo = {lo}"))));
+        return Err(to_py(py, crate::error::GearError::count("hi", hi, format!("a row >= lo = {lo}"))));
     }
     let kernel = STransform { x: x.as_array().to_vec(), lo, hi, gamma, hop, memory_limit };
     let shape = (hi + 1 - lo, kernel.x.len().div_ceil(hop.max(1)));
@@ -347,11 +347,7 @@ pub fn cwt<'py>(
         Some((beta, gamma)) => wavelet::Wavelet::Morse { beta, gamma },
         None => wavelet::Wavelet::Morlet { omega0 },
     };
-    let norm = match normalization {
-        "l1" => wavelet::Normalization::L1,
-        "l2" => wavelet::Normalization::L2,
-        _ => return Err(to_py(py, crate::error::GearError::parameter("normalization", f64::NAN, "\"l1\" or \"l2\""))),
-    };
+    let norm: wavelet::Normalization = normalization.parse().map_err(|e| to_py(py, e))?;
     let kernel = Cwt { x: x.as_array().to_vec(), fs, freqs: freqs.as_array().to_vec(), wavelet, norm, hop, memory_limit };
     let shape = (kernel.freqs.len(), kernel.x.len().div_ceil(hop.max(1)));
     in_precision(py, &pool(n_threads)?, shape, single, &kernel)

@@ -3,9 +3,9 @@
 //! check again and their errors map onto `gearsim.errors`.
 use super::errors::to_py;
 use crate::error::GearError;
-use crate::stiffness::crack::{CrackSize, CrackSpec, CrackedGear};
+use crate::stiffness::crack::{CrackSpec, CrackedGear, MeasuredFrom, check_tooth};
 use crate::stiffness::fillet::FilletFoundation;
-use crate::stiffness::geometry::{GearGeometry, GearSpec, PairGeometry};
+use crate::stiffness::geometry::{GearGeometry, GearSpec, PairGeometry, check_teeth};
 use crate::stiffness::iso6336 as iso;
 use crate::stiffness::mesh::{self, PairModel};
 use crate::stiffness::tooth::RootModel;
@@ -17,8 +17,10 @@ use pyo3::types::PyDict;
 
 #[derive(FromPyObject)]
 pub struct PyGear {
+    // i64, not u32: a negative count reaches the kernel's range check instead of failing
+    // the conversion with a bare OverflowError
     #[pyo3(attribute)]
-    teeth: u32,
+    teeth: i64,
     #[pyo3(attribute)]
     module: f64,
     #[pyo3(attribute)]
@@ -40,9 +42,11 @@ pub struct PyGear {
 }
 
 impl PyGear {
+    /// The gear as the kernel reads it. A tooth count that does not fit is read as 0, which
+    /// the kernel refuses; `checked_spec` names the count given.
     pub fn spec(&self) -> GearSpec {
         GearSpec {
-            teeth: self.teeth,
+            teeth: u32::try_from(self.teeth).unwrap_or(0),
             module: self.module,
             face_width: self.face_width,
             bore_radius: self.bore_radius,
@@ -55,6 +59,14 @@ impl PyGear {
             profile_shift: 0.0,
         }
     }
+
+    /// The gear with its tooth count and every range checked.
+    pub fn checked_spec(&self) -> Result<GearSpec, GearError> {
+        check_teeth(self.teeth)?;
+        let spec = self.spec();
+        spec.validate()?;
+        Ok(spec)
+    }
 }
 
 #[derive(FromPyObject)]
@@ -64,7 +76,7 @@ pub struct PyCrack {
     #[pyo3(attribute)]
     angle: f64,
     #[pyo3(attribute)]
-    tooth: u32,
+    tooth: i64,
     #[pyo3(attribute)]
     gear: String,
     #[pyo3(attribute)]
@@ -72,27 +84,23 @@ pub struct PyCrack {
 }
 
 impl PyCrack {
+    /// The crack as the kernel reads it; with the tooth counts of the pair (pinion, wheel),
+    /// the tooth index is checked against the cracked gear's.
+    pub fn spec_on(&self, teeth: Option<(u32, u32)>) -> Result<CrackSpec, GearError> {
+        let gear: CrackedGear = self.gear.parse()?;
+        let count = teeth.map(|(p, w)| if gear == CrackedGear::Pinion { p } else { w });
+        let tooth = check_tooth(self.tooth, gear, count)?;
+        let size = self.measured_from.parse::<MeasuredFrom>()?.size(self.depth);
+        Ok(CrackSpec { gear, tooth, angle: self.angle, size })
+    }
+
     pub fn spec(&self) -> Result<CrackSpec, GearError> {
-        let gear = match self.gear.as_str() {
-            "pinion" => CrackedGear::Pinion,
-            "wheel" => CrackedGear::Wheel,
-            _ => return Err(GearError::parameter("gear", f64::NAN, "\"pinion\" or \"wheel\"")),
-        };
-        let size = match self.measured_from.as_str() {
-            "root" => CrackSize::Depth(self.depth),
-            "centre_line" => CrackSize::Stage2(self.depth),
-            _ => return Err(GearError::parameter("measured_from", f64::NAN, "\"root\" or \"centre_line\"")),
-        };
-        Ok(CrackSpec { gear, tooth: self.tooth, angle: self.angle, size })
+        self.spec_on(None)
     }
 }
 
 fn root_model(name: &str) -> Result<RootModel, GearError> {
-    match name {
-        "block" => Ok(RootModel::Block),
-        "tian" => Ok(RootModel::Tian),
-        _ => Err(GearError::parameter("root_model", f64::NAN, "\"block\" or \"tian\"")),
-    }
+    name.parse()
 }
 
 fn build(pinion: &PyGear, wheel: &PyGear, root: &str, crack: Option<&PyCrack>) -> Result<PairModel, GearError> {

@@ -17,15 +17,27 @@
 use super::tfr::check_memory;
 use super::{Precision, check_fs, check_signal};
 use crate::error::{GearError, Result};
+use crate::options::options;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use rustfft::FftPlanner;
 use rustfft::num_complex::{Complex, Complex64};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Normalization {
-    L1,
-    L2,
+options! {
+    /// Normalisation of the wavelet: unit L1 norm (a sine of amplitude A reads A) or unit
+    /// energy.
+    pub enum Normalization as "normalization" {
+        L1 = "l1",
+        L2 = "l2",
+    }
+}
+
+options! {
+    /// The family of the mother wavelet (its parameters are in `Wavelet`).
+    pub enum WaveletFamily as "wavelet" {
+        Morlet = "morlet",
+        Morse = "morse",
+    }
 }
 
 /// The mother wavelet (module docs for the formulas).

@@ -14,7 +14,7 @@ use rustfft::num_complex::{Complex, Complex64};
 /// Rejects empty input and NaN or infinite samples, naming the first bad index.
 pub fn check_signal(name: &'static str, x: &[f64]) -> Result<()> {
     if x.is_empty() {
-        return Err(GearError::parameter(name, 0.0, "a non-empty signal (length 0 given)"));
+        return Err(GearError::count(name, 0, "a non-empty signal (length 0 given)"));
     }
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
         return Err(GearError::parameter(name, x[i], format!("finite samples (sample {i} is not)")));

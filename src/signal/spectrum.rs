@@ -2,28 +2,20 @@
 
 use super::{check_fs, check_signal};
 use crate::error::{GearError, Result};
+use crate::options::options;
 use realfft::RealFftPlanner;
 
-/// Spectral windows (periodic forms, as for spectral analysis).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Window {
-    Rectangular,
-    Hann,
-    Hamming,
-    FlatTop,
+options! {
+    /// Spectral windows (periodic forms, as for spectral analysis).
+    pub enum Window as "window" {
+        Hann = "hann",
+        Hamming = "hamming",
+        FlatTop = "flattop",
+        Rectangular = "rectangular",
+    }
 }
 
 impl Window {
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "rectangular" | "boxcar" => Ok(Window::Rectangular),
-            "hann" => Ok(Window::Hann),
-            "hamming" => Ok(Window::Hamming),
-            "flattop" => Ok(Window::FlatTop),
-            _ => Err(GearError::parameter("window", f64::NAN, "one of \"hann\", \"hamming\", \"flattop\", \"rectangular\"")),
-        }
-    }
-
     /// The periodic window of length n.
     pub fn coefficients(&self, n: usize) -> Vec<f64> {
         let tau = 2.0 * std::f64::consts::PI / n as f64;

@@ -129,10 +129,10 @@ pub fn spwvd<P: Precision>(x: &[f64], fs: f64, o: &SpwvdOptions, cancel: &Atomic
     let n = x.len();
     for (name, w) in [("time_window", &o.g), ("freq_window", &o.h)] {
         if w.len() % 2 == 0 || w.is_empty() {
-            return Err(GearError::parameter(name, w.len() as f64, "an odd length"));
+            return Err(GearError::count(name, w.len(), "an odd length"));
         }
         if w.len() > 2 * n + 1 {
-            return Err(GearError::parameter(name, w.len() as f64, format!("a length <= 2 len(x) + 1 = {}", 2 * n + 1)));
+            return Err(GearError::count(name, w.len(), format!("a length <= 2 len(x) + 1 = {}", 2 * n + 1)));
         }
     }
     let nf = o.n_freqs;
@@ -285,7 +285,7 @@ pub fn stransform<P: Precision>(x: &[f64], lo: usize, hi: usize, gamma: f64, hop
 pub fn istransform(s: &[Complex64], n: usize) -> Result<Vec<f64>> {
     let rows = n / 2 + 1;
     if s.len() != rows * n {
-        return Err(GearError::parameter("values", s.len() as f64, format!("a full S-transform of {rows} x {n} values")));
+        return Err(GearError::count("values", s.len(), format!("a full S-transform of {rows} x {n} values")));
     }
     let mut spec = vec![Complex64::new(0.0, 0.0); n];
     for k in 0..rows {

@@ -44,7 +44,7 @@ pub fn tsa(x: &[f64], fs: f64, rotation_frequency: f64) -> Result<Tsa> {
     let (spr, whole) = per_revolution(fs, rotation_frequency)?;
     let revolutions = (x.len() as f64 / spr + 1e-9).floor() as usize;
     if revolutions == 0 {
-        return Err(GearError::parameter("x", x.len() as f64, format!("at least one revolution: {spr:.1} samples")));
+        return Err(GearError::count("x", x.len(), format!("at least one revolution: {spr:.1} samples")));
     }
     let n = if whole { spr.round() as usize } else { spr.ceil() as usize };
     let mut average = vec![0.0; n];
@@ -178,7 +178,7 @@ pub fn whole_revolutions(x: &[f64], fs: f64, rotation_frequency: f64) -> Result<
     let n = spr.round() as usize;
     let m = x.len() / n;
     if m == 0 {
-        return Err(GearError::parameter("x", x.len() as f64, format!("at least one revolution: {n} samples")));
+        return Err(GearError::count("x", x.len(), format!("at least one revolution: {n} samples")));
     }
     Ok((m, n))
 }

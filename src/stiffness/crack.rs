@@ -26,12 +26,47 @@
 //! It is a gearsim modelling choice, not the paper's printed formula, which is garbled.
 
 use crate::error::{GearError, Result};
+use crate::options::options;
 
-/// Which gear carries the cracked tooth.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CrackedGear {
-    Pinion,
-    Wheel,
+options! {
+    /// Which gear carries the cracked tooth.
+    pub enum CrackedGear as "gear" {
+        Pinion = "pinion",
+        Wheel = "wheel",
+    }
+}
+
+options! {
+    /// Where a crack's depth is measured from.
+    pub enum MeasuredFrom as "measured_from" {
+        /// From the root: the depth is q1 + q2.
+        Root = "root",
+        /// From the tooth centre line: the depth is q2, with q1 at its maximum.
+        CentreLine = "centre_line",
+    }
+}
+
+impl MeasuredFrom {
+    /// The crack size of a crack `depth` (m) long measured from here.
+    pub fn size(self, depth: f64) -> CrackSize {
+        match self {
+            MeasuredFrom::Root => CrackSize::Depth(depth),
+            MeasuredFrom::CentreLine => CrackSize::Stage2(depth),
+        }
+    }
+}
+
+/// The index of the cracked tooth as the kernel stores it: 0 <= tooth, and below the tooth
+/// count of the cracked gear when it is known.
+pub fn check_tooth(tooth: i64, gear: CrackedGear, teeth: Option<u32>) -> Result<u32> {
+    let limit = match teeth {
+        Some(z) => format!("0 <= tooth < {z} (the {gear}'s teeth)"),
+        None => "an integer >= 0 (below the cracked gear's tooth count)".into(),
+    };
+    match u32::try_from(tooth) {
+        Ok(t) if teeth.is_none_or(|z| t < z) => Ok(t),
+        _ => Err(GearError::count("tooth", tooth, limit)),
+    }
 }
 
 /// How the crack size is given.
@@ -80,7 +115,7 @@ impl CrackSpec {
             CrackSize::Stage2(q) => ("q2", q),
         };
         if !(size.is_finite() && size >= 0.0) {
-            return Err(GearError::parameter(name, size, "a finite length >= 0 m"));
+            return Err(GearError::parameter(name, size, "a finite length >= 0 (m)"));
         }
         Ok(())
     }
@@ -125,6 +160,18 @@ impl CrackGeometry {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn tooth_index_is_checked_against_the_cracked_gear() {
+        assert_eq!(check_tooth(3, CrackedGear::Pinion, None), Ok(3));
+        assert_eq!(check_tooth(24, CrackedGear::Pinion, Some(25)), Ok(24));
+        let e = check_tooth(25, CrackedGear::Pinion, Some(25)).unwrap_err();
+        assert_eq!(e.to_string(), "tooth = 25 is out of range: 0 <= tooth < 25 (the pinion's teeth)");
+        let e = check_tooth(-1, CrackedGear::Wheel, None).unwrap_err();
+        assert!(e.to_string().starts_with("tooth = -1 is out of range: an integer >= 0"), "{e}");
+        assert_eq!(MeasuredFrom::CentreLine.size(1e-3), CrackSize::Stage2(1e-3));
+        assert_eq!("centre".parse::<MeasuredFrom>().unwrap_err().to_string(), "measured_from = 'centre' is not one of 'root', 'centre_line'");
+    }
+
     use super::*;
 
     fn spec(size: CrackSize) -> CrackSpec {

@@ -4,7 +4,7 @@
 //! action touches the pinion base circle, so a pinion flank point at roll angle
 //! tan(alpha_c) sits at s = r_b1 tan(alpha_c). All lengths in metres, angles in radians.
 
-use crate::error::{GearError, Result};
+use crate::error::{GearError, Result, general, real};
 use std::f64::consts::PI;
 
 /// The involute function inv(a) = tan a - a.
@@ -71,31 +71,30 @@ impl GearSpec {
         }
     }
 
-    /// Checks every scalar range; the messages name the parameter, its value and the range.
+    /// Checks every scalar range; the messages name the parameter, its value, the range and
+    /// the unit.
     pub fn validate(&self) -> Result<()> {
-        let finite_pos = |name: &'static str, v: f64| {
+        let finite_pos = |name: &'static str, v: f64, unit: &str| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(GearError::parameter(name, v, "a finite number > 0"))
+                Err(GearError::parameter(name, v, format!("a finite number > 0 ({unit})")))
             }
         };
-        if self.teeth < 6 {
-            return Err(GearError::parameter("teeth", self.teeth as f64, "an integer >= 6"));
-        }
-        finite_pos("module", self.module)?;
-        finite_pos("face_width", self.face_width)?;
-        finite_pos("bore_radius", self.bore_radius)?;
-        finite_pos("youngs_modulus", self.youngs_modulus)?;
-        finite_pos("addendum_coefficient", self.addendum_coefficient)?;
-        finite_pos("dedendum_coefficient", self.dedendum_coefficient)?;
+        check_teeth(self.teeth.into())?;
+        finite_pos("module", self.module, "m")?;
+        finite_pos("face_width", self.face_width, "m")?;
+        finite_pos("bore_radius", self.bore_radius, "m")?;
+        finite_pos("youngs_modulus", self.youngs_modulus, "Pa")?;
+        finite_pos("addendum_coefficient", self.addendum_coefficient, "dimensionless")?;
+        finite_pos("dedendum_coefficient", self.dedendum_coefficient, "dimensionless")?;
         let pa = self.pressure_angle;
         if !(pa.is_finite() && pa > 0.0 && pa < PI / 4.0) {
             return Err(GearError::parameter("pressure_angle", pa, "0 < pressure_angle < pi/4 rad (45 deg)"));
         }
         let nu = self.poisson_ratio;
         if !(nu.is_finite() && nu > 0.0 && nu < 0.5) {
-            return Err(GearError::parameter("poisson_ratio", nu, "0 < poisson_ratio < 0.5"));
+            return Err(GearError::parameter("poisson_ratio", nu, "0 < poisson_ratio < 0.5 (dimensionless)"));
         }
         // ISO 53 profile A uses rho* = 0.38, a hair above the radius that just fits the
         // clearance (c*/(1 - sin a) = 0.3799), so only the gross bound rho* < h_f* is enforced.
@@ -104,20 +103,110 @@ impl GearSpec {
             return Err(GearError::parameter(
                 "tip_radius_coefficient",
                 rho,
-                format!("0 <= tip_radius_coefficient < dedendum_coefficient = {}", self.dedendum_coefficient),
+                format!("0 <= tip_radius_coefficient < dedendum_coefficient = {} (dimensionless)", real(self.dedendum_coefficient)),
             ));
         }
         if self.dedendum_coefficient <= self.addendum_coefficient {
             return Err(GearError::parameter(
                 "dedendum_coefficient",
                 self.dedendum_coefficient,
-                format!("> addendum_coefficient = {} (the mating tip needs clearance)", self.addendum_coefficient),
+                format!("> addendum_coefficient = {} (the mating tip needs clearance)", real(self.addendum_coefficient)),
             ));
         }
         if !self.profile_shift.is_finite() {
-            return Err(GearError::parameter("profile_shift", self.profile_shift, "a finite number"));
+            return Err(GearError::parameter("profile_shift", self.profile_shift, "a finite number (dimensionless)"));
         }
         Ok(())
+    }
+
+    /// Values that are valid but implausible for a gear, most likely a unit slip (mm or MPa
+    /// given where the API takes m and Pa): one message per parameter, naming the value and
+    /// the likely fix. The thresholds are in `PLAUSIBLE` and documented on the Python `Gear`.
+    pub fn implausible(&self) -> Vec<String> {
+        let p = &PLAUSIBLE;
+        let mut out = Vec::new();
+        let (m, b, r) = (self.module, self.face_width, self.bore_radius);
+        if m > p.module_max {
+            out.push(format!(
+                "module = {} m is above {} m (no machined gear is that coarse): is it in mm? pass {}",
+                real(m),
+                general(p.module_max, 6),
+                general(m * 1e-3, 6)
+            ));
+        } else if m < p.module_min {
+            out.push(format!("module = {} m is below {} m (0.1 mm, finer than machined gears): check its unit (m)", real(m), general(p.module_min, 6)));
+        }
+        if b > p.face_width_max {
+            out.push(format!("face_width = {} m is above {} m: is it in mm? pass {}", real(b), general(p.face_width_max, 6), general(b * 1e-3, 6)));
+        } else if b > p.face_width_modules_max * m {
+            out.push(format!(
+                "face_width = {} m is {} modules wide (more than {}): check the units of face_width and module (m)",
+                real(b),
+                general(b / m, 3),
+                p.face_width_modules_max
+            ));
+        }
+        if r > p.bore_radius_max {
+            out.push(format!("bore_radius = {} m is above {} m: is it in mm? pass {}", real(r), general(p.bore_radius_max, 6), general(r * 1e-3, 6)));
+        }
+        let e = self.youngs_modulus;
+        if e < p.youngs_modulus_min {
+            let (unit, scale) = if e < 1e4 { ("GPa", 1e9) } else { ("N/mm^2 (MPa)", 1e6) };
+            out.push(format!(
+                "youngs_modulus = {} Pa is below {} Pa (softer than any gear material): it looks like {unit}: pass {}",
+                real(e),
+                general(p.youngs_modulus_min, 6),
+                general(e * scale, 6)
+            ));
+        } else if e > p.youngs_modulus_max {
+            out.push(format!(
+                "youngs_modulus = {} Pa is above {} Pa (stiffer than diamond): check its unit (Pa)",
+                real(e),
+                general(p.youngs_modulus_max, 6)
+            ));
+        }
+        out
+    }
+}
+
+/// Bounds beyond which a gear's data is taken for a unit slip (warned, not refused).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plausible {
+    /// Module (m): the coarsest industrial spur gears are about 50 mm (ISO 54 stops at 50).
+    pub module_max: f64,
+    /// Module (m): 0.1 mm, about the finest hobbed gears.
+    pub module_min: f64,
+    /// Face width (m).
+    pub face_width_max: f64,
+    /// Face width in modules: spur gears are about 8-20 modules wide (ISO 6336 and AGMA
+    /// designs), so 50 is generous.
+    pub face_width_modules_max: f64,
+    /// Bore radius (m).
+    pub bore_radius_max: f64,
+    /// Young's modulus (Pa): polymer gears (PTFE about 0.5 GPa) stay above 1e8 Pa; steel in
+    /// N/mm^2 (2.1e5) or GPa (210) falls far below.
+    pub youngs_modulus_min: f64,
+    /// Young's modulus (Pa): diamond, 1.2e12 Pa, is the stiffest solid.
+    pub youngs_modulus_max: f64,
+}
+
+/// The plausibility bounds of `GearSpec::implausible`.
+pub const PLAUSIBLE: Plausible = Plausible {
+    module_max: 0.1,
+    module_min: 1e-4,
+    face_width_max: 2.0,
+    face_width_modules_max: 50.0,
+    bore_radius_max: 2.0,
+    youngs_modulus_min: 1e8,
+    youngs_modulus_max: 1.5e12,
+};
+
+/// The tooth count as the kernel stores it: an integer >= 6 (fewer teeth cannot be cut by a
+/// standard rack without severe undercut, and the tooth model assumes a proper involute).
+pub fn check_teeth(teeth: i64) -> Result<u32> {
+    match u32::try_from(teeth) {
+        Ok(z) if z >= 6 => Ok(z),
+        _ => Err(GearError::count("teeth", teeth, "an integer >= 6")),
     }
 }
 
@@ -228,16 +317,16 @@ impl PairGeometry {
         let w = GearGeometry::new(wheel)?;
         if (pinion.module - wheel.module).abs() > 1e-12 * pinion.module {
             return Err(GearError::parameter(
-                "module",
+                "wheel.module",
                 wheel.module,
-                format!("the pinion's module {} m (a spur pair shares one module)", pinion.module),
+                format!("must equal pinion.module = {} (m): a spur pair shares one module", real(pinion.module)),
             ));
         }
         if (pinion.pressure_angle - wheel.pressure_angle).abs() > 1e-12 {
             return Err(GearError::parameter(
-                "pressure_angle",
+                "wheel.pressure_angle",
                 wheel.pressure_angle,
-                format!("the pinion's pressure angle {} rad", pinion.pressure_angle),
+                format!("must equal pinion.pressure_angle = {} (rad)", real(pinion.pressure_angle)),
             ));
         }
         let a0 = pinion.pressure_angle;
@@ -364,5 +453,45 @@ mod tests {
         assert!(matches!(GearGeometry::new(s), Err(GearError::Parameter { name: "bore_radius", .. })));
         let s = GearSpec::standard(25, f64::NAN, 0.02, 0.01);
         assert!(GearGeometry::new(s).is_err());
+    }
+
+    #[test]
+    fn tooth_counts_are_checked_before_the_cast() {
+        assert_eq!(check_teeth(25), Ok(25));
+        for bad in [5, 0, -25, i64::from(u32::MAX) + 1] {
+            let e = check_teeth(bad).unwrap_err();
+            assert_eq!(e.to_string(), format!("teeth = {bad} is out of range: an integer >= 6"));
+        }
+    }
+
+    #[test]
+    fn unit_slips_are_named_with_the_fix() {
+        assert!(GearSpec::standard(25, 2e-3, 0.02, 0.01).implausible().is_empty());
+        // Gear(20, module=3, face_width=25, bore_radius=15): everything in mm
+        let w = GearSpec::standard(20, 3.0, 25.0, 15.0).implausible();
+        assert_eq!(w.len(), 3, "{w:?}");
+        assert!(w[0].starts_with("module = 3.0 m is above 0.1 m") && w[0].ends_with("pass 0.003"), "{}", w[0]);
+        assert!(w[1].starts_with("face_width = 25.0 m") && w[1].ends_with("pass 0.025"), "{}", w[1]);
+        assert!(w[2].starts_with("bore_radius = 15.0 m") && w[2].ends_with("pass 0.015"), "{}", w[2]);
+        let w = GearSpec::standard(25, 5e-5, 1e-3, 1e-4).implausible();
+        assert!(w[0].starts_with("module = 5e-05 m is below 0.0001 m"), "{w:?}");
+        let w = GearSpec::standard(25, 2e-3, 0.2, 0.01).implausible();
+        assert!(w[0].starts_with("face_width = 0.2 m is 100 modules wide"), "{w:?}");
+        let mut s = GearSpec::standard(25, 2e-3, 0.02, 0.01);
+        s.youngs_modulus = 2.1e5;
+        assert!(s.implausible()[0].ends_with("it looks like N/mm^2 (MPa): pass 2.1e+11"), "{:?}", s.implausible());
+        s.youngs_modulus = 210.0;
+        assert!(s.implausible()[0].ends_with("it looks like GPa: pass 2.1e+11"), "{:?}", s.implausible());
+        s.youngs_modulus = 3e12;
+        assert!(s.implausible()[0].contains("stiffer than diamond"));
+        s.youngs_modulus = 2.5e9; // a polymer gear is plausible
+        assert!(s.implausible().is_empty());
+    }
+
+    #[test]
+    fn a_pair_shares_one_module_and_pressure_angle() {
+        let p = GearSpec::standard(25, 2e-3, 0.02, 0.01);
+        let e = PairGeometry::new(p, GearSpec::standard(30, 3e-3, 0.02, 0.01)).unwrap_err();
+        assert_eq!(e.to_string(), "wheel.module = 0.003 is out of range: must equal pinion.module = 0.002 (m): a spur pair shares one module");
     }
 }

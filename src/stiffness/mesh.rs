@@ -6,7 +6,7 @@
 //! which they enter the mesh, so the pair that enters at theta1 = n * 2 pi / Z1 holds pinion
 //! tooth n mod Z1 and wheel tooth n mod Z2.
 
-use super::crack::{CrackGeometry, CrackSpec, CrackedGear};
+use super::crack::{CrackGeometry, CrackSpec, CrackedGear, check_tooth};
 use super::fillet::FilletFoundation;
 use super::geometry::{GearSpec, PairGeometry};
 use super::tooth::{RootModel, ToothModel};
@@ -65,13 +65,7 @@ impl PairModel {
                     CrackedGear::Pinion => p,
                     CrackedGear::Wheel => w,
                 };
-                if c.tooth >= gear.spec.teeth {
-                    return Err(GearError::parameter(
-                        "tooth",
-                        c.tooth as f64,
-                        format!("0 <= tooth < {} (teeth of the cracked gear)", gear.spec.teeth),
-                    ));
-                }
+                check_tooth(c.tooth.into(), c.gear, Some(gear.spec.teeth))?;
                 let (h_c, y_c) = ToothModel::clamp_section(gear, root);
                 let geom = c.resolve(h_c, y_c, gear.tip_radius)?;
                 Some(CrackedTooth {
@@ -216,7 +210,7 @@ pub struct MeshStiffness {
 /// healthy or one revolution of the cracked gear.
 pub fn mesh_stiffness(model: &PairModel, points_per_mesh: usize) -> Result<MeshStiffness> {
     if points_per_mesh < 2 {
-        return Err(GearError::parameter("points_per_mesh", points_per_mesh as f64, "an integer >= 2"));
+        return Err(GearError::count("points_per_mesh", points_per_mesh, "an integer >= 2"));
     }
     let g = &model.geometry;
     let npm = points_per_mesh;

@@ -19,16 +19,18 @@ use super::crack::CrackGeometry;
 use super::geometry::GearGeometry;
 use super::quadrature::GaussLegendre;
 use crate::error::{GearError, Result};
+use crate::options::options;
 
-/// Where the cantilever is clamped (stiffness spec 2.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RootModel {
-    /// Involute cantilever on the base circle plus a constant-thickness block down to the
-    /// root circle when the root lies below the base circle (Z < 42 at 20 deg); clamped at
-    /// the root circle otherwise (Wan et al. 2014; Chen & Shao).
-    Block,
-    /// Tian's original: clamped at the base circle, whatever the root radius.
-    Tian,
+options! {
+    /// Where the cantilever is clamped.
+    pub enum RootModel as "root_model" {
+        /// Involute cantilever on the base circle plus a constant-thickness block down to the
+        /// root circle when the root lies below the base circle (Z < 42 at 20 deg); clamped at
+        /// the root circle otherwise (Wan et al. 2014; Chen & Shao).
+        Block = "block",
+        /// Tian's original: clamped at the base circle, whatever the root radius.
+        Tian = "tian",
+    }
 }
 
 /// The alpha1-free section moments (dimensionless, see the module doc).
