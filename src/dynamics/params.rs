@@ -6,7 +6,7 @@ use crate::options::options;
 use crate::stiffness::geometry::PairGeometry;
 
 options! {
-    /// Mesh damping law.
+    /// Mesh damping law (docs/dynamics.md §5).
     pub enum MeshDamping as "mesh_damping" {
         /// C = (c_m / K_mean) K(t), c_m = 2 zeta sqrt(K_mean m_e).
         Proportional = "proportional",
@@ -197,7 +197,7 @@ impl DynamicsParams {
         out
     }
 
-    /// The paper's Tables 1-2 as the dynamics spec corrects them, at 2400 rpm and 20 N m,
+    /// The paper's Tables 1-2 as docs/dynamics.md §11 corrects them, at 2400 rpm and 20 N m,
     /// frictionless and without backlash: the defaults of Python's `System.paper()`
     /// (the source of each value is documented there). For tests and benchmarks.
     pub fn paper() -> Self {
