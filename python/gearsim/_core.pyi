@@ -19,6 +19,7 @@ __all__ = [
     "build_profile",
     "check_crack",
     "check_gear",
+    "check_option",
     "check_system",
     "options",
     "crack_geometry",
@@ -125,6 +126,7 @@ class _SystemLike(Protocol):
 
 def build_profile() -> str: ...
 def options() -> dict[str, tuple[str, ...]]: ...  # every string option: {parameter: valid names}
+def check_option(name: str, value: str) -> None: ...  # raises ParameterError naming the choices
 def check_gear(gear: _GearLike) -> list[str]: ...  # raises on a bad range; returns warnings
 def check_crack(crack: _CrackLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None) -> None: ...
 def check_system(

@@ -68,6 +68,7 @@ from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
 from .stiffness.crack import Crack
+from ._validate import OPTIONS
 from .errors import ConfigError, GearsimError
 from .stiffness.geometry import Gear, GearPair
 from .dynamics.system import System
@@ -75,10 +76,10 @@ from .dynamics.system import System
 __all__ = ["RunConfig", "load_config", "read_toml"]
 
 _SIMULATE = {"duration": float, "fs": float, "transient": float, "rtol": float, "atol": float,
-             "output": ("points", "measured"), "method": ("auto", "dop853", "radau"), "max_steps": int}
-_STIFFNESS = {"points_per_mesh": int, "root_model": ("block", "tian")}
+             "output": ("points", "measured"), "method": OPTIONS["method"], "max_steps": int}
+_STIFFNESS = {"points_per_mesh": int, "root_model": OPTIONS["root_model"]}
 _CRACK = {"depth": float, "q2": float, "angle": float, "angle_deg": float, "tooth": int,
-          "gear": ("pinion", "wheel")}
+          "gear": OPTIONS["gear"]}
 
 
 def _schema(cls: type, skip: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -88,7 +89,8 @@ def _schema(cls: type, skip: tuple[str, ...] = ()) -> dict[str, Any]:
         if not f.init or f.name in skip or f.name.startswith("_"):
             continue
         t = hints[f.name]
-        out[f.name] = get_args(t) if get_origin(t) is Literal else t
+        # the kernel's names for its options (the Literal hints are tested against them)
+        out[f.name] = OPTIONS.get(f.name, get_args(t)) if get_origin(t) is Literal else t
     return out
 
 

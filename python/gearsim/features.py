@@ -88,7 +88,7 @@ class Features:
         for name in self.indicators:
             v.choice("indicators", name, INDICATORS)
         object.__setattr__(self, "indicators", tuple(self.indicators))
-        v.choice("gear", self.gear, ("pinion", "wheel"))
+        v.option("gear", self.gear)
         v.integer("sidebands", self.sidebands, 1)
         bands = []
         for band in self.bands:

@@ -8,6 +8,7 @@ use super::stiffness::{PyCrack, PyGear};
 use crate::error::GearError;
 use crate::stiffness::fillet;
 use crate::stiffness::geometry::{GearGeometry, PairGeometry};
+use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -50,6 +51,17 @@ pub fn check_system(py: Python<'_>, system: PySystem, pinion: PyGear, wheel: PyG
         Ok(params.implausible(&pair))
     };
     run().map_err(|e| to_py(py, e))
+}
+
+/// Checks that `value` is one of the names of the option `name` (a key of `options()`):
+/// the options that Python checks before it calls the kernel (before a batch starts, say).
+#[pyfunction]
+pub fn check_option(py: Python<'_>, name: &str, value: &str) -> PyResult<()> {
+    match crate::options::TABLE.iter().find(|(n, _)| *n == name) {
+        Some((_, names)) if names.contains(&value) => Ok(()),
+        Some((n, names)) => Err(to_py(py, GearError::choice(n, value, names))),
+        None => Err(PyKeyError::new_err(format!("gearsim internal error: no option named {name:?}"))),
+    }
 }
 
 /// Every string option: {parameter: (valid names, ...)}.

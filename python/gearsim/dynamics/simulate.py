@@ -141,8 +141,9 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         if not isinstance(crack, Crack):
             raise ParameterTypeError(f"crack must be a gearsim.Crack or None, got {type(crack).__name__}")
         crack.check_tooth(system.pair)
-        if system.tvms != "potential_energy":
-            raise ParameterError(f"tvms = {system.tvms!r} has no crack model: use tvms='potential_energy'")
+        # the kernel's check (the one the stiffness curve and the run itself use): only the
+        # potential-energy TVMS has a crack model; its warnings were given when system was built
+        _core.check_system(system, system.pair.pinion, system.pair.wheel, crack)
     duration = v.positive("duration", duration, "s")
     fs = v.positive("fs", fs, "Hz")
     f_mesh = system.mesh_frequency
@@ -155,7 +156,7 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
     if not 1e-13 <= rtol <= 1e-3:
         raise ParameterError(f"rtol = {rtol} is out of range: 1e-13 <= rtol <= 1e-3")
     v.choice("output", output, ("points", "measured"))
-    v.choice("method", method, ("auto", "dop853", "radau"))
+    v.option("method", method)
     steps = v.integer("max_steps", max_steps, 1)
     if atol is None:
         atol_arr = rtol * STATE_SCALE

@@ -11,43 +11,15 @@ import numpy as np
 from .. import _core
 from .. import _validate as v
 from ..stiffness.crack import Crack
-from ..errors import ParameterError, ParameterTypeError
+from ..errors import ParameterTypeError
 from ..stiffness.geometry import GearPair
 from .curve import PairStiffnessCurve
 
 __all__ = ["System"]
 
-_CHOICES = {
-    "mesh_damping": ("proportional", "constant", "sqrt"),
-    "friction_split": ("stiffness", "equal", "single"),
-    "deadzone_on": ("full", "torsional"),
-    "radius": ("base", "pitch"),
-    "load": ("balanced", "viscous"),
-    "tvms": ("potential_energy", "rectangular", "constant"),
-    "root_model": ("block", "tian"),
-}
-_POSITIVE = {
-    "pinion_mass": "kg",
-    "wheel_mass": "kg",
-    "pinion_inertia": "kg m^2",
-    "wheel_inertia": "kg m^2",
-    "motor_inertia": "kg m^2",
-    "load_inertia": "kg m^2",
-    "bearing_stiffness": "N/m",
-    "motor_coupling_stiffness": "N m/rad",
-    "load_coupling_stiffness": "N m/rad",
-    "motor_torque": "N m",
-    "pinion_speed": "rad/s",
-    "rectangular_pair_stiffness": "N/m",
-}
-_NON_NEGATIVE = {
-    "bearing_damping": "N s/m",
-    "motor_coupling_damping": "N m s/rad",
-    "load_coupling_damping": "N m s/rad",
-    "mesh_damping_ratio": "dimensionless",
-    "friction_coefficient": "dimensionless",
-    "backlash": "m",
-}
+#: The string options of System, {field: valid names}, from the kernel's enums.
+_CHOICES = {name: v.OPTIONS[name] for name in
+            ("mesh_damping", "friction_split", "deadzone_on", "radius", "load", "tvms", "root_model")}
 
 
 @dataclass(frozen=True)
@@ -114,6 +86,23 @@ class System:
     root_model : {"block", "tian"}
         Root model of the potential-energy TVMS (see :mod:`gearsim.stiffness`).
 
+    Notes
+    -----
+    The kernel checks every option and range when the system is built
+    (:class:`~gearsim.errors.ParameterError` naming the parameter, the value and the range or
+    the valid choices; ``_CHOICES`` holds the kernel's names). Values that are valid but
+    implausible, most likely a unit slip, raise a :class:`~gearsim.errors.ValidityWarning`
+    at the line that builds the system, naming the value and the likely fix:
+
+    - ``backlash`` above one module (real backlash is a few hundredths of a module: 0.05 is
+      50 mm, not 50 um);
+    - ``pinion_speed`` that runs the pitch line faster than 200 m/s (the fastest turbine
+      gears; ``pinion_speed`` is in rad/s, ``System.paper(pinion_rpm=...)`` takes rev/min);
+    - ``motor_torque`` that loads the teeth with more than 1e7 N/m of face width (5 times
+      what hardened steel carries: a torque in N mm).
+
+    The bounds live in the kernel (``src/dynamics/params.rs``, ``PLAUSIBLE``).
+
     Examples
     --------
     >>> import gearsim
@@ -153,19 +142,17 @@ class System:
     root_model: Literal["block", "tian"] = "block"
 
     def __post_init__(self) -> None:
+        # types here; options, ranges and the implausible values in the kernel
         if not isinstance(self.pair, GearPair):
             raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(self.pair).__name__}")
-        for name, unit in _POSITIVE.items():
-            object.__setattr__(self, name, v.positive(name, getattr(self, name), unit))
-        for name, unit in _NON_NEGATIVE.items():
-            value = v.real(name, getattr(self, name), f"a finite number >= 0 ({unit})")
-            if value < 0:
-                raise ParameterError(f"{name} = {value} is out of range: a finite number >= 0 ({unit})")
-            object.__setattr__(self, name, value)
-        for name, options in _CHOICES.items():
-            v.choice(name, getattr(self, name), options)
+        for f in fields(self):
+            if f.name in _CHOICES:
+                v.string(f.name, getattr(self, f.name))
+            elif f.name not in ("pair", "contact_gated_damping"):
+                object.__setattr__(self, f.name, v.number(f.name, getattr(self, f.name)))
         if not isinstance(self.contact_gated_damping, bool):
             raise ParameterTypeError(f"contact_gated_damping must be a bool, got {self.contact_gated_damping!r}")
+        v.warn_validity(_core.check_system(self, self.pair.pinion, self.pair.wheel))
 
     @classmethod
     def paper(cls, *, pinion_rpm: float = 2400.0, **changes: Any) -> System:

@@ -85,8 +85,8 @@ def cwt(
     """
     x = _signal(x)
     fs = v.positive("fs", fs, "Hz")
-    kind = v.choice("wavelet", wavelet, ("morlet", "morse"))
-    v.choice("normalization", normalization, ("l1", "l2"))
+    kind = v.option("wavelet", wavelet)
+    v.option("normalization", normalization)
     morse: tuple[float, float] | None = None
     if kind == "morlet":
         for name, value in (("beta", beta), ("gamma", gamma)):

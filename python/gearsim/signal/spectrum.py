@@ -16,7 +16,8 @@ if TYPE_CHECKING:
 
 __all__ = ["Spectrum", "spectrum", "analytic_signal", "WINDOWS"]
 
-WINDOWS = ("hann", "hamming", "flattop", "rectangular")
+#: The spectral windows, from the kernel's enum.
+WINDOWS = v.OPTIONS["window"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,7 +79,7 @@ def spectrum(x: np.ndarray, fs: float, *, window: str = "hann", detrend: bool = 
     """
     x = _signal(x)
     fs, _ = _frequencies(fs)
-    v.choice("window", window, WINDOWS)
+    v.option("window", window)
     if not isinstance(detrend, bool):
         raise v.ParameterTypeError(f"detrend must be a bool, got {detrend!r}")
     f, a = _core.amplitude_spectrum(x, fs, window, detrend)

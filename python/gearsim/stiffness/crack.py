@@ -9,15 +9,14 @@ from typing import TYPE_CHECKING, Literal
 
 from .. import _core
 from .. import _validate as v
-from ..errors import ParameterError
 
 if TYPE_CHECKING:
     from .geometry import GearPair
 
 __all__ = ["Crack", "CrackGeometry"]
 
-RootModel = Literal["block", "tian"]
-ROOT_MODELS = ("block", "tian")
+RootModel = Literal["block", "tian"]  # a hint; tests check it against v.OPTIONS
+ROOT_MODELS = v.OPTIONS["root_model"]
 
 
 @dataclass(frozen=True)
@@ -105,16 +104,13 @@ class Crack:
     measured_from: Literal["root", "centre_line"] = field(default="root", kw_only=True)
 
     def __post_init__(self) -> None:
-        depth = v.real("depth", self.depth)
-        if depth < 0:
-            raise ParameterError(f"depth = {depth} is out of range: a crack length >= 0 (m)")
-        object.__setattr__(self, "depth", depth)
-        object.__setattr__(
-            self, "angle", v.in_open_interval("angle", self.angle, 0.0, math.pi / 2, "0 < angle < pi/2 rad (90 deg)")
-        )
-        object.__setattr__(self, "tooth", v.integer("tooth", self.tooth, 0))
-        v.choice("gear", self.gear, ("pinion", "wheel"))
-        v.choice("measured_from", self.measured_from, ("root", "centre_line"))
+        # types here, options and ranges in the kernel
+        object.__setattr__(self, "depth", v.number("depth", self.depth))
+        object.__setattr__(self, "angle", v.number("angle", self.angle))
+        object.__setattr__(self, "tooth", v.count("tooth", self.tooth))
+        v.string("gear", self.gear)
+        v.string("measured_from", self.measured_from)
+        _core.check_crack(self)
 
     @classmethod
     def stage2(
@@ -138,7 +134,7 @@ class Crack:
     def resolve(self, pair: GearPair, root_model: RootModel = "block") -> CrackGeometry:
         """q1, q2 and the crack-tip offset on ``pair`` (they depend on the tooth's root
         thickness, hence on the gear and the root model)."""
-        v.choice("root_model", root_model, ROOT_MODELS)
+        v.option("root_model", root_model)
         self.check_tooth(pair)
         return CrackGeometry(**_core.crack_geometry(pair.pinion, pair.wheel, root_model, self))
 
@@ -152,6 +148,4 @@ class Crack:
 
     def check_tooth(self, pair: GearPair) -> None:
         """Raise :class:`~gearsim.errors.ParameterError` unless the tooth exists on its gear."""
-        teeth = getattr(pair, self.gear).teeth
-        if self.tooth >= teeth:
-            raise ParameterError(f"tooth = {self.tooth} is out of range: 0 <= tooth < {teeth} (the {self.gear}'s teeth)")
+        _core.check_crack(self, pair.pinion, pair.wheel)

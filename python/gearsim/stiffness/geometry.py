@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 from .. import _core
 from .. import _validate as v
-from ..errors import ParameterError, ParameterTypeError, ValidityWarning
+from ..errors import ParameterTypeError
 
 __all__ = ["Gear", "GearPair"]
 
@@ -44,6 +43,26 @@ class Gear:
     tip_radius_coefficient : float, default 0.38
         Cutter tip radius rho* (ISO 53 profile A), in [0, h_f*).
 
+    Notes
+    -----
+    Every range is checked by the Rust kernel when the gear is built
+    (:class:`~gearsim.errors.ParameterError` naming the parameter, the value, the range and the
+    unit). Values that are valid but implausible for a gear, most likely a length in mm or a
+    modulus in N/mm^2, raise a :class:`~gearsim.errors.ValidityWarning` at the line that
+    builds the gear, naming the value and the likely fix:
+
+    - ``module`` above 0.1 m (the coarsest industrial gears are about 50 mm) or below
+      1e-4 m (0.1 mm);
+    - ``face_width`` above 2 m, or more than 50 modules wide (spur gears are 8-20);
+    - ``bore_radius`` above 2 m;
+    - ``youngs_modulus`` below 1e8 Pa (steel written in N/mm^2, 2.1e5, or GPa, 210; polymer
+      gears stay above 1e8) or above 1.5e12 Pa (diamond is 1.2e12);
+    - the fillet-foundation fit of Sainsot et al. extrapolated (L*, M*, P*, Q* outside
+      their fitted ranges): the warning gives the bore radii that bring it back.
+
+    The bounds live in the kernel (``src/stiffness/geometry.rs``, ``PLAUSIBLE``;
+    ``src/stiffness/fillet.rs``, ``FIT_RANGES``).
+
     Examples
     --------
     >>> import gearsim
@@ -65,40 +84,14 @@ class Gear:
     _geometry: dict[str, Any] = field(init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
-        checked = {
-            "teeth": v.integer("teeth", self.teeth, 6),
-            "module": v.positive("module", self.module, "m"),
-            "face_width": v.positive("face_width", self.face_width, "m"),
-            "bore_radius": v.positive("bore_radius", self.bore_radius, "m"),
-            "pressure_angle": v.in_open_interval(
-                "pressure_angle", self.pressure_angle, 0.0, math.pi / 4, "0 < pressure_angle < pi/4 rad (45 deg)"
-            ),
-            "youngs_modulus": v.positive("youngs_modulus", self.youngs_modulus, "Pa"),
-            "poisson_ratio": v.in_open_interval("poisson_ratio", self.poisson_ratio, 0.0, 0.5, "0 < poisson_ratio < 0.5"),
-            "addendum_coefficient": v.positive("addendum_coefficient", self.addendum_coefficient, "dimensionless"),
-            "dedendum_coefficient": v.positive("dedendum_coefficient", self.dedendum_coefficient, "dimensionless"),
-            "tip_radius_coefficient": v.real("tip_radius_coefficient", self.tip_radius_coefficient),
-        }
-        for name, value in checked.items():
-            object.__setattr__(self, name, value)
-        # The kernel checks the coupled ranges (bore below root, clearance, pointed teeth).
+        # types here, ranges and geometry in the kernel (one owner, one message)
+        object.__setattr__(self, "teeth", v.count("teeth", self.teeth))
+        for name in ("module", "face_width", "bore_radius", "pressure_angle", "youngs_modulus", "poisson_ratio",
+                     "addendum_coefficient", "dedendum_coefficient", "tip_radius_coefficient"):
+            object.__setattr__(self, name, v.number(name, getattr(self, name)))
+        found = _core.check_gear(self)
         object.__setattr__(self, "_geometry", dict(_core.gear_geometry(self)))
-        self._check_fillet_fit()
-
-    def _check_fillet_fit(self) -> None:
-        # Ranges of L*, M*, P*, Q* over the fitted (h_f, theta_f) domain as petrobras/ross
-        # (gear_element.py) checks them; Sainsot et al.'s own statement is not confirmed.
-        ranges = {"L*": (6.82, 6.94), "M*": (1.08, 3.29), "P*": (2.56, 13.47), "Q*": (0.141, 0.62)}
-        values = dict(zip(ranges, self._geometry["fillet_coefficients"]))
-        out = [f"{k} = {values[k]:.3f} not in [{lo}, {hi}]" for k, (lo, hi) in ranges.items() if not lo <= values[k] <= hi]
-        if out:
-            warnings.warn(
-                f"{self.teeth}-tooth gear: the fillet-foundation fit of Sainsot et al. (2004) is extrapolated "
-                f"(h_f = root_radius / bore_radius = {self.root_radius / self.bore_radius:.3f}, "
-                f"theta_f = {self.fillet_angle:.4f} rad: {'; '.join(out)}); kf, the softest spring, may be inaccurate",
-                ValidityWarning,
-                stacklevel=3,
-            )
+        v.warn_validity(found)
 
     @property
     def pitch_radius(self) -> float:
@@ -169,15 +162,7 @@ class GearPair:
             g = getattr(self, name)
             if not isinstance(g, Gear):
                 raise ParameterTypeError(f"{name} must be a gearsim.Gear, got {type(g).__name__}")
-        if not math.isclose(self.pinion.module, self.wheel.module, rel_tol=1e-12):
-            raise ParameterError(
-                f"wheel.module = {self.wheel.module} is out of range: must equal pinion.module = {self.pinion.module} (m)"
-            )
-        if not math.isclose(self.pinion.pressure_angle, self.wheel.pressure_angle, rel_tol=1e-12):
-            raise ParameterError(
-                f"wheel.pressure_angle = {self.wheel.pressure_angle} is out of range: must equal "
-                f"pinion.pressure_angle = {self.pinion.pressure_angle} (rad)"
-            )
+        # the kernel refuses a wheel of another module or pressure angle
         object.__setattr__(self, "_geometry", dict(_core.pair_geometry(self.pinion, self.wheel)))
 
     @classmethod

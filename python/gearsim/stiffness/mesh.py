@@ -29,7 +29,7 @@ import numpy as np
 from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError, ParameterTypeError
-from .crack import ROOT_MODELS, Crack, RootModel
+from .crack import Crack, RootModel
 from .geometry import GearPair
 
 if TYPE_CHECKING:
@@ -62,7 +62,7 @@ def _check_common(pair: object, crack: object, root_model: object) -> None:
         if not isinstance(crack, Crack):
             raise ParameterTypeError(f"crack must be a gearsim.Crack or None, got {type(crack).__name__}")
         crack.check_tooth(pair)
-    v.choice("root_model", root_model, ROOT_MODELS)
+    v.option("root_model", root_model)
 
 
 @dataclass(frozen=True, eq=False)
