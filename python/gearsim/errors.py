@@ -75,4 +75,8 @@ class SweepError(GearsimError, ValueError):
 
 class ValidityWarning(UserWarning):
     """A model is used outside the range where its source fitted or validated it (for
-    example the Sainsot fillet-foundation fit for a very small bore); results may be poor."""
+    example the Sainsot fillet-foundation fit for a very small bore; the message gives the
+    bore radii that bring it back), or a value is valid but implausible for a gear, most
+    likely a unit slip (``module = 3.0 m ... is it in mm? pass 0.003``; the bounds are listed
+    in the docstrings of :class:`~gearsim.Gear` and :class:`~gearsim.System`). It is raised at
+    the line that built the gear or system."""
