@@ -192,6 +192,24 @@ def test_check_functions_refuse_foreign_objects(paper_pair):
         _core.check_crack(gearsim.Crack(1e-3, tooth=30, gear="wheel"), paper_pair.pinion, paper_pair.wheel)
 
 
+def test_signal_frequencies_come_from_the_kernel():
+    x = np.sin(np.arange(4000.0))
+    for kw, match in [
+        (dict(fs=0.0), r"^fs = 0\.0 is out of range: a finite frequency > 0 \(Hz\)$"),
+        (dict(fs=math.nan), r"^fs = nan is out of range"),
+        (dict(rotation_frequency=-40.0), r"^rotation_frequency = -40\.0 is out of range: a frequency > 0 and below fs/2 = 10000\.0 Hz$"),
+        (dict(mesh_frequency=1e4), r"^mesh_frequency = 10000\.0 is out of range: a frequency > 0 and below fs/2 = 10000\.0 Hz$"),
+    ]:
+        args = dict(fs=20000.0, mesh_frequency=1000.0, rotation_frequency=40.0) | kw
+        with pytest.raises(ParameterError, match=match):
+            gearsim.indicators(x, args["fs"], args["mesh_frequency"], args["rotation_frequency"])
+    with pytest.raises(ParameterTypeError, match="fs must be a real number"):
+        gearsim.indicators(x, "20 kHz", 1000.0, 40.0)
+    with pytest.raises(TypeError):
+        _core.check_frequencies("20 kHz")
+    _core.check_frequencies(20000.0, 1000.0, 40.0)
+
+
 # ---- a crack on a stiffness model without a crack model ---------------------------------
 
 

@@ -140,7 +140,7 @@ def test_bad_input():
         gearsim.spectrum(np.r_[good[:3], np.nan], FS)
     with pytest.raises(ParameterError, match="fs = 0.0 is out of range"):
         gearsim.tsa(good, 0.0, 40.0)
-    with pytest.raises(ParameterError, match="mesh_frequency = 12000.0 is out of range: below fs/2"):
+    with pytest.raises(ParameterError, match=r"mesh_frequency = 12000.0 is out of range: a frequency > 0 and below fs/2 = 10000\.0 Hz"):
         gearsim.residual(good, FS, 12000.0, 40.0)
     with pytest.raises(ParameterError, match=r"mesh_frequency = 1010(\.0)? is out of range: a whole multiple"):
         gearsim.residual(good, FS, 1010.0, 40.0)

@@ -18,6 +18,7 @@ __all__ = [
     "tsa",
     "build_profile",
     "check_crack",
+    "check_frequencies",
     "check_gear",
     "check_option",
     "check_system",
@@ -127,6 +128,7 @@ class _SystemLike(Protocol):
 def build_profile() -> str: ...
 def options() -> dict[str, tuple[str, ...]]: ...  # every string option: {parameter: valid names}
 def check_option(name: str, value: str) -> None: ...  # raises ParameterError naming the choices
+def check_frequencies(fs: float, mesh_frequency: float | None = None, rotation_frequency: float | None = None) -> None: ...
 def check_gear(gear: _GearLike) -> list[str]: ...  # raises on a bad range; returns warnings
 def check_crack(crack: _CrackLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None) -> None: ...
 def check_system(

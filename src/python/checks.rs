@@ -64,6 +64,22 @@ pub fn check_option(py: Python<'_>, name: &str, value: &str) -> PyResult<()> {
     }
 }
 
+/// Checks a sampling frequency and the mesh and shaft frequencies of a signal function.
+#[pyfunction]
+#[pyo3(signature = (fs, mesh_frequency=None, rotation_frequency=None))]
+pub fn check_frequencies(py: Python<'_>, fs: f64, mesh_frequency: Option<f64>, rotation_frequency: Option<f64>) -> PyResult<()> {
+    let run = || -> Result<(), GearError> {
+        crate::signal::check_fs(fs)?;
+        for (name, f) in [("mesh_frequency", mesh_frequency), ("rotation_frequency", rotation_frequency)] {
+            if let Some(f) = f {
+                crate::signal::check_frequency(name, f, fs)?;
+            }
+        }
+        Ok(())
+    };
+    run().map_err(|e| to_py(py, e))
+}
+
 /// Every string option: {parameter: (valid names, ...)}.
 #[pyfunction]
 pub fn options(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {

@@ -14,7 +14,7 @@ mod _core {
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
     #[pymodule_export]
-    use super::checks::{check_crack, check_gear, check_option, check_system, options};
+    use super::checks::{check_crack, check_frequencies, check_gear, check_option, check_system, options};
     #[pymodule_export]
     use super::dynamics::{pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]

@@ -27,6 +27,16 @@ pub fn check_fs(fs: f64) -> Result<()> {
     if fs.is_finite() && fs > 0.0 { Ok(()) } else { Err(GearError::parameter("fs", fs, "a finite frequency > 0 (Hz)")) }
 }
 
+/// Rejects a signal frequency (a mesh or shaft frequency) that is not finite, positive and
+/// below the Nyquist frequency fs/2 of a record sampled at `fs` (already checked).
+pub fn check_frequency(name: &'static str, f: f64, fs: f64) -> Result<()> {
+    if f.is_finite() && f > 0.0 && f < fs / 2.0 {
+        Ok(())
+    } else {
+        Err(GearError::parameter(name, f, format!("a frequency > 0 and below fs/2 = {} Hz", crate::error::real(fs / 2.0))))
+    }
+}
+
 /// Precision of a transform's stored output (Python `dtype="float64"` or `"float32"`).
 /// The S-transform and the CWT compute each row in f64 and store it as `Complex<Real>` as
 /// soon as it is done; the SPWVD also keeps its (N_f x columns) lag table in `Complex<Real>`
@@ -64,5 +74,20 @@ impl Precision for Single {
     }
     fn complex(v: Complex64) -> Complex<f32> {
         Complex::new(v.re as f32, v.im as f32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frequencies_are_positive_and_below_nyquist() {
+        assert_eq!(check_frequency("mesh_frequency", 1000.0, 20000.0), Ok(()));
+        for bad in [0.0, -5.0, 10000.0, f64::NAN] {
+            let e = check_frequency("mesh_frequency", bad, 20000.0).unwrap_err().to_string();
+            assert!(e.ends_with("is out of range: a frequency > 0 and below fs/2 = 10000.0 Hz"), "{e}");
+        }
+        assert_eq!(check_fs(0.0).unwrap_err().to_string(), "fs = 0.0 is out of range: a finite frequency > 0 (Hz)");
     }
 }

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError
 
@@ -20,11 +21,9 @@ def _one_revolution(x: np.ndarray, fs: float, rotation_frequency: float) -> None
 
 
 def _frequencies(fs: object, **named: object) -> tuple[float, dict[str, float]]:
-    fs = v.positive("fs", fs, "Hz")
-    out = {}
-    for name, value in named.items():
-        f = v.positive(name, value, "Hz")
-        if f >= fs / 2:
-            raise ParameterError(f"{name} = {f} is out of range: below fs/2 = {fs / 2} Hz")
-        out[name] = f
-    return fs, out
+    """``fs`` and the named frequencies (``mesh_frequency``, ``rotation_frequency``) as
+    floats; the kernel checks their ranges (> 0, below fs/2)."""
+    rate = v.number("fs", fs)
+    out = {name: v.number(name, value) for name, value in named.items()}
+    _core.check_frequencies(rate, **out)
+    return rate, out
