@@ -6,3 +6,4 @@ pub mod options;
 pub mod stiffness;
 mod python;
 pub mod signal;
+pub mod simd;

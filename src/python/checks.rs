@@ -2,9 +2,8 @@
 //! these from `__post_init__`, so a bad value is refused where it is written, with the
 //! kernel's own message (Python checks only the types). Each returns the warnings for valid
 //! but implausible values, which Python emits as `ValidityWarning`s at the caller's line.
-use super::dynamics::PySystem;
+use super::args::{PyCrack, PyGear, PySystem};
 use super::errors::to_py;
-use super::stiffness::{PyCrack, PyGear};
 use crate::error::GearError;
 use crate::stiffness::fillet;
 use crate::stiffness::geometry::{GearGeometry, PairGeometry};

@@ -1,257 +1,153 @@
 //! Bindings of the dynamics kernel. The Python `System` dataclass has validated every field;
-//! here they are read by attribute, the simulation runs with the GIL released, and Ctrl-C
-//! is polled every few thousand steps (a batch: polled by the calling thread, which cancels
-//! the rayon workers through an AtomicBool).
-use super::errors::to_py;
-use super::stiffness::{PyCrack, PyGear};
+//! here they are read by attribute, and a simulation (one or a batch on rayon) runs on the
+//! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
+//! which cancels the kernel through an AtomicBool it polls once per step.
+use super::args::{PyCrack, PyGear, PySystem};
+use super::errors::{solver_error, to_py};
+use super::runtime::{internal, interruptible, pool, rows};
+use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
 use crate::dynamics::curve::StiffnessCurve;
-use crate::dynamics::params::DynamicsParams;
-use super::signal::{interruptible, pool};
-use crate::dynamics::batch::{self, Case, CaseError, MethodChoice, Outcome};
-use crate::dynamics::simulate::{self as kernel, Method, STATE_SCALE, Sampling, Tvms};
+use crate::dynamics::record::Outputs;
+use crate::dynamics::simulate::{self as kernel, Method, Sampling};
 use crate::error::GearError;
-use crate::ode::OdeError;
 use nalgebra::SVector;
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray1};
-use pyo3::exceptions::PyRuntimeError;
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use std::cell::{Cell, RefCell};
+use std::sync::atomic::Ordering;
 
+/// The samples the kernel computes: t_k = k / fs for k in [first, first + count).
 #[derive(FromPyObject)]
-pub struct PySystem {
+struct PySampling {
     #[pyo3(attribute)]
-    pinion_mass: f64,
-    #[pyo3(attribute)]
-    wheel_mass: f64,
-    #[pyo3(attribute)]
-    pinion_inertia: f64,
-    #[pyo3(attribute)]
-    wheel_inertia: f64,
-    #[pyo3(attribute)]
-    motor_inertia: f64,
-    #[pyo3(attribute)]
-    load_inertia: f64,
-    #[pyo3(attribute)]
-    bearing_stiffness: f64,
-    #[pyo3(attribute)]
-    bearing_damping: f64,
-    #[pyo3(attribute)]
-    motor_coupling_stiffness: f64,
-    #[pyo3(attribute)]
-    load_coupling_stiffness: f64,
-    #[pyo3(attribute)]
-    motor_coupling_damping: f64,
-    #[pyo3(attribute)]
-    load_coupling_damping: f64,
-    #[pyo3(attribute)]
-    motor_torque: f64,
-    #[pyo3(attribute)]
-    pinion_speed: f64,
-    #[pyo3(attribute)]
-    mesh_damping: String,
-    #[pyo3(attribute)]
-    mesh_damping_ratio: f64,
-    #[pyo3(attribute)]
-    friction_coefficient: f64,
-    #[pyo3(attribute)]
-    friction_split: String,
-    #[pyo3(attribute)]
-    backlash: f64,
-    #[pyo3(attribute)]
-    contact_gated_damping: bool,
-    #[pyo3(attribute)]
-    deadzone_on: String,
-    #[pyo3(attribute)]
-    radius: String,
-    #[pyo3(attribute)]
-    load: String,
-    #[pyo3(attribute)]
-    tvms: String,
-    #[pyo3(attribute)]
-    rectangular_pair_stiffness: f64,
-    #[pyo3(attribute)]
-    root_model: String,
-}
-
-impl PySystem {
-    /// The kernel's parameters; the option strings are parsed by their enums, which name the
-    /// valid choices when one is not.
-    pub(super) fn params(&self) -> Result<(DynamicsParams, Tvms), GearError> {
-        let p = DynamicsParams {
-            pinion_mass: self.pinion_mass,
-            wheel_mass: self.wheel_mass,
-            pinion_inertia: self.pinion_inertia,
-            wheel_inertia: self.wheel_inertia,
-            motor_inertia: self.motor_inertia,
-            load_inertia: self.load_inertia,
-            bearing_stiffness: self.bearing_stiffness,
-            bearing_damping: self.bearing_damping,
-            motor_coupling_stiffness: self.motor_coupling_stiffness,
-            load_coupling_stiffness: self.load_coupling_stiffness,
-            motor_coupling_damping: self.motor_coupling_damping,
-            load_coupling_damping: self.load_coupling_damping,
-            motor_torque: self.motor_torque,
-            pinion_speed: self.pinion_speed,
-            mesh_damping: self.mesh_damping.parse()?,
-            mesh_damping_ratio: self.mesh_damping_ratio,
-            friction_coefficient: self.friction_coefficient,
-            friction_split: self.friction_split.parse()?,
-            backlash: self.backlash,
-            contact_gated_damping: self.contact_gated_damping,
-            deadzone: self.deadzone_on.parse()?,
-            radius: self.radius.parse()?,
-            load: self.load.parse()?,
-        };
-        let tvms = Tvms::new(self.tvms.parse()?, self.root_model.parse()?, self.rectangular_pair_stiffness)?;
-        Ok((p, tvms))
-    }
-}
-
-fn ode_message(e: &OdeError) -> String {
-    match e {
-        OdeError::StepSizeUnderflow { t, h } => format!("step size underflow (h = {h:.3e} s) at t = {t:.9} s"),
-        OdeError::TooManySteps { t, steps } => format!("step limit of {steps} steps reached at t = {t:.9} s"),
-        OdeError::NotFinite { t } => format!("the state became NaN or infinite at t = {t:.9} s"),
-        OdeError::Cancelled { t } => format!("cancelled at t = {t:.9} s"),
-    }
-}
-
-fn solver_error(py: Python<'_>, msg: String, t: f64) -> PyErr {
-    match py.import("gearsim.errors").and_then(|m| m.getattr("SolverError")).and_then(|c| c.call1((msg.clone(), t))) {
-        Ok(inst) => PyErr::from_value(inst),
-        Err(_) => PyRuntimeError::new_err(msg),
-    }
-}
-
-/// Reads one case's arguments into the kernel's `Case` (the Python layer has validated them).
-#[allow(clippy::too_many_arguments)]
-fn case_of(
-    pinion: &PyGear,
-    wheel: &PyGear,
-    system: &PySystem,
-    crack: Option<&PyCrack>,
     fs: f64,
+    #[pyo3(attribute)]
     first: u64,
+    #[pyo3(attribute)]
     count: usize,
+}
+
+/// The columns a record keeps (the Python layer maps signal names onto them).
+#[derive(FromPyObject)]
+struct PyOutputs {
+    #[pyo3(attribute)]
+    states: Vec<usize>,
+    #[pyo3(attribute)]
+    accelerations: Vec<usize>,
+    #[pyo3(attribute)]
+    mesh: Vec<usize>,
+}
+
+/// One simulation as the Python layer prepared it (`_Job` in gearsim/dynamics/simulate.py),
+/// read by attribute: `sampling` is what the kernel integrates and samples, `count` and
+/// `decimation` the record the caller keeps from it.
+#[derive(FromPyObject)]
+pub struct PyCase {
+    #[pyo3(attribute)]
+    pinion: PyGear,
+    #[pyo3(attribute)]
+    wheel: PyGear,
+    #[pyo3(attribute)]
+    system: PySystem,
+    #[pyo3(attribute)]
+    crack: Option<PyCrack>,
+    #[pyo3(attribute)]
+    sampling: PySampling,
+    #[pyo3(attribute)]
+    count: usize,
+    #[pyo3(attribute)]
+    decimation: usize,
+    #[pyo3(attribute)]
     rtol: f64,
-    atol: Option<&[f64]>,
+    #[pyo3(attribute)]
+    atol: Vec<f64>,
+    #[pyo3(attribute)]
     max_steps: u64,
-    initial_state: Option<&[f64]>,
-    method: &str,
-) -> Result<Case, GearError> {
-    let (params, tvms) = system.params()?;
-    let crack = crack.map(|c| c.spec()).transpose()?;
-    let atol: SVector<f64, 16> = match atol {
-        Some(v) if v.len() != 16 => return Err(GearError::count("atol", v.len(), "a scalar or 16 values (one per state)")),
-        Some(v) => SVector::<f64, 16>::from_iterator(v.iter().copied()),
-        None => SVector::<f64, 16>::from_iterator(STATE_SCALE.iter().map(|s| s * rtol)),
-    };
-    let initial_state = match initial_state {
-        None => None,
-        Some(v) if v.len() != 16 || !v.iter().all(|x| x.is_finite()) => {
-            return Err(GearError::count("initial_state", v.len(), "16 finite values"));
+    #[pyo3(attribute)]
+    initial_state: Option<Vec<f64>>,
+    #[pyo3(attribute)]
+    method: String,
+    #[pyo3(attribute)]
+    outputs: Option<PyOutputs>,
+    #[pyo3(attribute)]
+    memory_limit: f64,
+}
+
+/// Reads one case into the kernel's `Case` and checks what can be checked before running
+/// it: the options, the sample range and the memory it needs.
+fn case_of(c: &PyCase) -> Result<Case, GearError> {
+    let (params, tvms) = c.system.params()?;
+    let crack = c.crack.as_ref().map(|c| c.spec()).transpose()?;
+    let vector = |name: &'static str, v: &[f64]| {
+        if v.len() != 16 || !v.iter().all(|x| x.is_finite()) {
+            return Err(GearError::count(name, v.len(), "16 finite values (one per state)"));
         }
-        Some(v) => Some(SVector::<f64, 16>::from_iterator(v.iter().copied())),
+        Ok(SVector::<f64, 16>::from_iterator(v.iter().copied()))
     };
-    let method: MethodChoice = method.parse()?;
-    Ok(Case {
-        pinion: pinion.spec(),
-        wheel: wheel.spec(),
+    let atol = vector("atol", &c.atol)?;
+    let initial_state = c.initial_state.as_deref().map(|v| vector("initial_state", v)).transpose()?;
+    let method: MethodChoice = c.method.parse()?;
+    let outputs = match &c.outputs {
+        None => Outputs::ALL,
+        Some(o) => Outputs::select(&o.states, &o.accelerations, &o.mesh)?,
+    };
+    let decimation = match c.decimation {
+        0 => return Err(GearError::count("decimation", 0, "a factor >= 1")),
+        1 => None,
+        factor => Some(Decimation { factor, samples: c.count }),
+    };
+    let s = &c.sampling;
+    let case = Case {
+        pinion: c.pinion.spec(),
+        wheel: c.wheel.spec(),
         params,
         tvms,
         crack,
-        sampling: Sampling { fs, first, count, rtol, atol, max_steps },
+        sampling: Sampling { fs: s.fs, first: s.first, count: s.count, rtol: c.rtol, atol, max_steps: c.max_steps, outputs },
         initial_state,
         method,
-    })
+        memory_limit: c.memory_limit,
+        decimation,
+    };
+    batch::check_memory(&case)?;
+    case.sampling.end()?;
+    Ok(case)
 }
 
 fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
     match e {
         CaseError::Model(g) => to_py(py, g),
-        CaseError::Solver(s) => solver_error(py, ode_message(&s.error), s.time()),
+        CaseError::Solver(s) => solver_error(py, &s.error),
     }
+}
+
+/// Checks one case as `simulate` would, without running it; returns the bytes it needs
+/// (its record and, for the measured chain, the filtering's working copies).
+#[pyfunction]
+pub fn check_case(py: Python<'_>, case: PyCase) -> PyResult<f64> {
+    let case = case_of(&case).map_err(|e| to_py(py, e))?;
+    Ok(batch::memory_needed(&case))
 }
 
 /// Runs one simulation; returns the record and the model summary as a dict.
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, system, crack, fs, first, count, rtol, atol=None, max_steps=100_000_000, initial_state=None, method="auto"))]
-#[allow(clippy::too_many_arguments)]
-pub fn simulate<'py>(
-    py: Python<'py>,
-    pinion: PyGear,
-    wheel: PyGear,
-    system: PySystem,
-    crack: Option<PyCrack>,
-    fs: f64,
-    first: u64,
-    count: usize,
-    rtol: f64,
-    atol: Option<PyReadonlyArray1<'py, f64>>,
-    max_steps: u64,
-    initial_state: Option<PyReadonlyArray1<'py, f64>>,
-    method: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let atol = atol.map(|a| a.as_array().to_vec());
-    let z0 = initial_state.map(|a| a.as_array().to_vec());
-    let case = case_of(&pinion, &wheel, &system, crack.as_ref(), fs, first, count, rtol, atol.as_deref(), max_steps, z0.as_deref(), method)
-        .map_err(|e| to_py(py, e))?;
-    let (result, interrupt) = py.detach(|| {
-        let calls = Cell::new(0u32);
-        let interrupt: RefCell<Option<PyErr>> = RefCell::new(None);
-        let cancel = || {
-            calls.set(calls.get().wrapping_add(1));
-            if calls.get() % 2048 != 0 {
-                return false;
-            }
-            match Python::attach(|py| py.check_signals()) {
-                Ok(()) => false,
-                Err(e) => {
-                    *interrupt.borrow_mut() = Some(e);
-                    true
-                }
-            }
-        };
-        let r = batch::run_case(&case, &cancel);
-        (r, interrupt.into_inner())
-    });
-    if let Some(e) = interrupt {
-        return Err(e);
-    }
-    let outcome = result.map_err(|e| case_error(py, e))?;
-    outcome_dict(py, outcome)
+pub fn simulate<'py>(py: Python<'py>, case: PyCase) -> PyResult<Bound<'py, PyDict>> {
+    let case = case_of(&case).map_err(|e| to_py(py, e))?;
+    let outcome = interruptible(py, &None, |cancel| batch::run_case(&case, &|| cancel.load(Ordering::Relaxed)))?;
+    outcome_dict(py, outcome.map_err(|e| case_error(py, e))?)
 }
 
-/// The arguments of `simulate` for one case, as a tuple.
-#[derive(FromPyObject)]
-pub struct PyCase(
-    PyGear,
-    PyGear,
-    PySystem,
-    Option<PyCrack>,
-    f64,
-    u64,
-    usize,
-    f64,
-    Option<Vec<f64>>,
-    u64,
-    Option<Vec<f64>>,
-    String,
-);
-
 /// Runs many simulations on rayon (all of RAYON_NUM_THREADS or the cores, or `n_threads`)
-/// with the GIL released; Ctrl-C stops them. Each case is a tuple of `simulate`'s
-/// arguments; the result holds, in order, a dict per finished case or the exception
-/// (not raised) of a failed one.
+/// with the GIL released; Ctrl-C stops them. Each case is read as `simulate` reads it; the
+/// result holds, in order, a dict per finished case or the exception (not raised) of a
+/// failed one, a case refused before running (its memory, say) included.
 #[pyfunction]
 #[pyo3(signature = (cases, n_threads=None))]
 pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option<usize>) -> PyResult<Bound<'py, PyList>> {
-    let mut prepared = Vec::with_capacity(cases.len());
-    let mut invalid = Vec::with_capacity(cases.len());
-    for PyCase(pinion, wheel, system, crack, fs, first, count, rtol, atol, max_steps, z0, method) in &cases {
-        match case_of(pinion, wheel, system, crack.as_ref(), *fs, *first, *count, *rtol, atol.as_deref(), *max_steps, z0.as_deref(), method) {
+    let mut prepared = Vec::new();
+    let mut invalid = Vec::new();
+    for case in &cases {
+        match case_of(case) {
             Ok(c) => {
                 prepared.push(c);
                 invalid.push(None);
@@ -260,7 +156,7 @@ pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option
         }
     }
     let p = pool(n_threads)?;
-    let mut results = interruptible(py, &p, |cancel| Ok(batch::simulate_many(&prepared, cancel)))?.into_iter();
+    let mut results = interruptible(py, &p, |cancel| batch::simulate_many(&prepared, cancel))?.into_iter();
     let out = PyList::empty(py);
     for bad in invalid {
         let item = match bad {
@@ -268,7 +164,7 @@ pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option
             None => match results.next() {
                 Some(Ok(o)) => outcome_dict(py, o)?.into_any(),
                 Some(Err(e)) => case_error(py, e).into_value(py).into_any().into_bound(py),
-                None => return Err(PyRuntimeError::new_err("gearsim internal error: a batch lost a case")),
+                None => return Err(internal("a batch lost a case")),
             },
         };
         out.append(item)?;
@@ -276,17 +172,34 @@ pub fn simulate_many<'py>(py: Python<'py>, cases: Vec<PyCase>, n_threads: Option
     Ok(out)
 }
 
+/// The record as arrays (each buffer moved, not copied) and the model summary. A record
+/// that keeps some signals only has their columns, and no entry for a matrix or a mesh
+/// quantity of which it keeps nothing.
 fn outcome_dict(py: Python<'_>, o: Outcome) -> PyResult<Bound<'_, PyDict>> {
     let (rec, method) = (o.record, o.method);
     let n = rec.t.len();
+    let kept = rec.outputs;
     let d = PyDict::new(py);
     d.set_item("t", rec.t.into_pyarray(py))?;
-    d.set_item("states", rows((n, 16), rec.states)?.into_pyarray(py))?;
-    d.set_item("accelerations", rows((n, 8), rec.accelerations)?.into_pyarray(py))?;
-    d.set_item("mesh_force", rec.mesh_force.into_pyarray(py))?;
-    d.set_item("friction_force", rec.friction_force.into_pyarray(py))?;
-    d.set_item("mesh_stiffness", rec.mesh_stiffness.into_pyarray(py))?;
-    d.set_item("mesh_deflection", rec.mesh_deflection.into_pyarray(py))?;
+    if kept.state_columns() > 0 {
+        d.set_item("states", rows((n, kept.state_columns()), rec.states)?.into_pyarray(py))?;
+    }
+    if kept.acceleration_columns() > 0 {
+        d.set_item("accelerations", rows((n, kept.acceleration_columns()), rec.accelerations)?.into_pyarray(py))?;
+    }
+    for (i, (name, v)) in [
+        ("mesh_force", rec.mesh_force),
+        ("friction_force", rec.friction_force),
+        ("mesh_stiffness", rec.mesh_stiffness),
+        ("mesh_deflection", rec.mesh_deflection),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if kept.keeps_mesh(i) {
+            d.set_item(name, v.into_pyarray(py))?;
+        }
+    }
     d.set_item("initial_state", o.initial_state.iter().copied().collect::<Vec<f64>>().into_pyarray(py))?;
     d.set_item("mean_mesh_stiffness", o.mean_stiffness)?;
     d.set_item("load_torque", o.load_torque)?;
@@ -303,10 +216,6 @@ fn outcome_dict(py: Python<'_>, o: Outcome) -> PyResult<Bound<'_, PyDict>> {
     stats.set_item("events", rec.events)?;
     d.set_item("stats", stats)?;
     Ok(d)
-}
-
-fn rows(shape: (usize, usize), v: Vec<f64>) -> PyResult<Array2<f64>> {
-    Array2::from_shape_vec(shape, v).map_err(|e| PyRuntimeError::new_err(format!("gearsim internal error: {e}")))
 }
 
 /// The single-pair stiffness curve the dynamics uses, as Chebyshev pieces

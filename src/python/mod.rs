@@ -1,9 +1,14 @@
-//! pyo3 bindings: the only place that knows about Python. One file per domain.
+//! pyo3 bindings: the only place that knows about Python. One file per domain (dynamics,
+//! signal, stiffness), none importing another; what they share lives in `args` (inputs read
+//! by several domains), `errors` (the mapping onto `gearsim.errors`) and `runtime` (thread
+//! pool, interruptible runner, array helpers).
 use pyo3::prelude::*;
 
+mod args;
 mod checks;
 mod dynamics;
 mod errors;
+mod runtime;
 mod signal;
 mod stiffness;
 
@@ -16,7 +21,7 @@ mod _core {
     #[pymodule_export]
     use super::checks::{check_crack, check_frequencies, check_gear, check_option, check_system, options};
     #[pymodule_export]
-    use super::dynamics::{pair_stiffness_curve, simulate, simulate_many};
+    use super::dynamics::{check_case, pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]
     use super::stiffness::{crack_geometry, gear_geometry, iso6336, mesh_stiffness, pair_geometry, pair_stiffness};
 

@@ -1,103 +1,18 @@
 //! Bindings of the stiffness kernels. Inputs are read from the attributes of the Python
-//! `Gear` and `Crack` dataclasses; the Python layer has already validated them, the kernels
-//! check again and their errors map onto `gearsim.errors`.
+//! `Gear` and `Crack` dataclasses (`args`); the Python layer has already validated them, the
+//! kernels check again and their errors map onto `gearsim.errors`.
+use super::args::{PyCrack, PyGear};
 use super::errors::to_py;
+use super::runtime::{internal, rows};
 use crate::error::GearError;
-use crate::stiffness::crack::{CrackSpec, CrackedGear, MeasuredFrom, check_tooth};
 use crate::stiffness::fillet::FilletFoundation;
-use crate::stiffness::geometry::{GearGeometry, GearSpec, PairGeometry, check_teeth};
+use crate::stiffness::geometry::{GearGeometry, PairGeometry};
 use crate::stiffness::iso6336 as iso;
 use crate::stiffness::mesh::{self, PairModel};
 use crate::stiffness::tooth::RootModel;
-use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1};
-use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-#[derive(FromPyObject)]
-pub struct PyGear {
-    // i64, not u32: a negative count reaches the kernel's range check instead of failing
-    // the conversion with a bare OverflowError
-    #[pyo3(attribute)]
-    teeth: i64,
-    #[pyo3(attribute)]
-    module: f64,
-    #[pyo3(attribute)]
-    face_width: f64,
-    #[pyo3(attribute)]
-    bore_radius: f64,
-    #[pyo3(attribute)]
-    pressure_angle: f64,
-    #[pyo3(attribute)]
-    youngs_modulus: f64,
-    #[pyo3(attribute)]
-    poisson_ratio: f64,
-    #[pyo3(attribute)]
-    addendum_coefficient: f64,
-    #[pyo3(attribute)]
-    dedendum_coefficient: f64,
-    #[pyo3(attribute)]
-    tip_radius_coefficient: f64,
-}
-
-impl PyGear {
-    /// The gear as the kernel reads it. A tooth count that does not fit is read as 0, which
-    /// the kernel refuses; `checked_spec` names the count given.
-    pub fn spec(&self) -> GearSpec {
-        GearSpec {
-            teeth: u32::try_from(self.teeth).unwrap_or(0),
-            module: self.module,
-            face_width: self.face_width,
-            bore_radius: self.bore_radius,
-            pressure_angle: self.pressure_angle,
-            youngs_modulus: self.youngs_modulus,
-            poisson_ratio: self.poisson_ratio,
-            addendum_coefficient: self.addendum_coefficient,
-            dedendum_coefficient: self.dedendum_coefficient,
-            tip_radius_coefficient: self.tip_radius_coefficient,
-            profile_shift: 0.0,
-        }
-    }
-
-    /// The gear with its tooth count and every range checked.
-    pub fn checked_spec(&self) -> Result<GearSpec, GearError> {
-        check_teeth(self.teeth)?;
-        let spec = self.spec();
-        spec.validate()?;
-        Ok(spec)
-    }
-}
-
-#[derive(FromPyObject)]
-pub struct PyCrack {
-    #[pyo3(attribute)]
-    depth: f64,
-    #[pyo3(attribute)]
-    angle: f64,
-    #[pyo3(attribute)]
-    tooth: i64,
-    #[pyo3(attribute)]
-    gear: String,
-    #[pyo3(attribute)]
-    measured_from: String,
-}
-
-impl PyCrack {
-    /// The crack as the kernel reads it; with the tooth counts of the pair (pinion, wheel),
-    /// the tooth index is checked against the cracked gear's.
-    pub fn spec_on(&self, teeth: Option<(u32, u32)>) -> Result<CrackSpec, GearError> {
-        let gear: CrackedGear = self.gear.parse()?;
-        let count = teeth.map(|(p, w)| if gear == CrackedGear::Pinion { p } else { w });
-        let tooth = check_tooth(self.tooth, gear, count)?;
-        let size = self.measured_from.parse::<MeasuredFrom>()?.size(self.depth);
-        Ok(CrackSpec { gear, tooth, angle: self.angle, size })
-    }
-
-    pub fn spec(&self) -> Result<CrackSpec, GearError> {
-        self.spec_on(None)
-    }
-}
 
 fn root_model(name: &str) -> Result<RootModel, GearError> {
     name.parse()
@@ -208,11 +123,6 @@ pub fn mesh_stiffness<'py>(
     Ok(d)
 }
 
-/// A row-major (slots, points) buffer as a 2-D array, moving the buffer (no copy).
-fn rows<T>(shape: (usize, usize), v: Vec<T>) -> PyResult<Array2<T>> {
-    Array2::from_shape_vec(shape, v).map_err(|e| PyRuntimeError::new_err(format!("gearsim internal error: {e}")))
-}
-
 /// The crack resolved on its tooth: q1, q2, q1_max, h_c, h_q, y_c (m).
 #[pyfunction]
 pub fn crack_geometry<'py>(
@@ -226,7 +136,7 @@ pub fn crack_geometry<'py>(
     let c = model
         .crack()
         .copied()
-        .ok_or_else(|| PyRuntimeError::new_err("gearsim internal error: crack not resolved"))?;
+        .ok_or_else(|| internal("crack not resolved"))?;
     let d = PyDict::new(py);
     for (k, v) in [("q1", c.q1), ("q2", c.q2), ("q1_max", c.q1_max), ("h_c", c.h_c), ("h_q", c.h_q), ("y_c", c.y_c)] {
         d.set_item(k, v)?;
