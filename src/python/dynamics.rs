@@ -1,5 +1,5 @@
-//! Bindings of the dynamics kernel. The Python `System` dataclass has validated every field;
-//! here they are read by attribute, and a simulation (one or a batch on rayon) runs on the
+//! Bindings of the dynamics kernel. The `System` dataclass was checked when it was built
+//! (`checks`); here its fields are read by attribute (`args`), and a simulation (one or a batch on rayon) runs on the
 //! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
 //! which cancels the kernel through an AtomicBool it polls once per step.
 use super::args::{PyCrack, PyGear, PySystem};

@@ -1,6 +1,6 @@
 //! Bindings of the stiffness kernels. Inputs are read from the attributes of the Python
-//! `Gear` and `Crack` dataclasses (`args`); the Python layer has already validated them, the
-//! kernels check again and their errors map onto `gearsim.errors`.
+//! `Gear` and `Crack` dataclasses (`args`), which were checked when they were built
+//! (`checks`); the kernels check again and their errors map onto `gearsim.errors`.
 use super::args::{PyCrack, PyGear};
 use super::errors::to_py;
 use super::runtime::{internal, rows};
