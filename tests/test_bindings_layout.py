@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 
 BINDINGS = Path(__file__).resolve().parents[1] / "src" / "python"
-DOMAINS = ("dynamics", "signal", "stiffness")
+DOMAINS = ("dynamics", "signal", "stiffness", "checks")
 SHARED = ("args", "errors", "runtime")
 
 

@@ -17,6 +17,12 @@ __all__ = [
     "stransform",
     "tsa",
     "build_profile",
+    "check_crack",
+    "check_frequencies",
+    "check_gear",
+    "check_option",
+    "check_system",
+    "options",
     "crack_geometry",
     "gear_geometry",
     "iso6336",
@@ -121,6 +127,14 @@ class _SystemLike(Protocol):
     def root_model(self) -> str: ...
 
 def build_profile() -> str: ...
+def options() -> dict[str, tuple[str, ...]]: ...  # every string option: {parameter: valid names}
+def check_option(name: str, value: str) -> None: ...  # raises ParameterError naming the choices
+def check_frequencies(fs: float, mesh_frequency: float | None = None, rotation_frequency: float | None = None) -> None: ...
+def check_gear(gear: _GearLike) -> list[str]: ...  # raises on a bad range; returns warnings
+def check_crack(crack: _CrackLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None) -> None: ...
+def check_system(
+    system: _SystemLike, pinion: _GearLike, wheel: _GearLike, crack: _CrackLike | None = None
+) -> list[str]: ...  # raises on a bad option or range; returns warnings
 
 class _SamplingLike(Protocol):
     @property

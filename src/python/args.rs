@@ -1,15 +1,20 @@
-//! Inputs that several domains read: the Python `Gear` and `Crack` dataclasses, read by
-//! attribute. The Python layer has validated them; the kernels check again and their errors
+//! Inputs that several binding files read: the Python `Gear`, `Crack` and `System`
+//! dataclasses, read by attribute. Python checks their types; the kernels check their ranges
+//! and options (at construction through `checks`, and again when they run), and their errors
 //! map onto `gearsim.errors`.
+use crate::dynamics::params::DynamicsParams;
+use crate::dynamics::simulate::Tvms;
 use crate::error::GearError;
-use crate::stiffness::crack::{CrackSize, CrackSpec, CrackedGear};
-use crate::stiffness::geometry::GearSpec;
+use crate::stiffness::crack::{CrackSpec, CrackedGear, MeasuredFrom, check_tooth};
+use crate::stiffness::geometry::{GearSpec, check_teeth};
 use pyo3::prelude::*;
 
 #[derive(FromPyObject)]
 pub struct PyGear {
+    // i64, not u32: a negative count reaches the kernel's range check instead of failing
+    // the conversion with a bare OverflowError
     #[pyo3(attribute)]
-    teeth: u32,
+    teeth: i64,
     #[pyo3(attribute)]
     module: f64,
     #[pyo3(attribute)]
@@ -31,9 +36,11 @@ pub struct PyGear {
 }
 
 impl PyGear {
+    /// The gear as the kernel reads it. A tooth count that does not fit is read as 0, which
+    /// the kernel refuses; `checked_spec` names the count given.
     pub fn spec(&self) -> GearSpec {
         GearSpec {
-            teeth: self.teeth,
+            teeth: u32::try_from(self.teeth).unwrap_or(0),
             module: self.module,
             face_width: self.face_width,
             bore_radius: self.bore_radius,
@@ -46,6 +53,14 @@ impl PyGear {
             profile_shift: 0.0,
         }
     }
+
+    /// The gear with its tooth count and every range checked.
+    pub fn checked_spec(&self) -> Result<GearSpec, GearError> {
+        check_teeth(self.teeth)?;
+        let spec = self.spec();
+        spec.validate()?;
+        Ok(spec)
+    }
 }
 
 #[derive(FromPyObject)]
@@ -55,7 +70,7 @@ pub struct PyCrack {
     #[pyo3(attribute)]
     angle: f64,
     #[pyo3(attribute)]
-    tooth: u32,
+    tooth: i64,
     #[pyo3(attribute)]
     gear: String,
     #[pyo3(attribute)]
@@ -63,17 +78,107 @@ pub struct PyCrack {
 }
 
 impl PyCrack {
+    /// The crack as the kernel reads it; with the tooth counts of the pair (pinion, wheel),
+    /// the tooth index is checked against the cracked gear's.
+    pub fn spec_on(&self, teeth: Option<(u32, u32)>) -> Result<CrackSpec, GearError> {
+        let gear: CrackedGear = self.gear.parse()?;
+        let count = teeth.map(|(p, w)| if gear == CrackedGear::Pinion { p } else { w });
+        let tooth = check_tooth(self.tooth, gear, count)?;
+        let size = self.measured_from.parse::<MeasuredFrom>()?.size(self.depth);
+        Ok(CrackSpec { gear, tooth, angle: self.angle, size })
+    }
+
     pub fn spec(&self) -> Result<CrackSpec, GearError> {
-        let gear = match self.gear.as_str() {
-            "pinion" => CrackedGear::Pinion,
-            "wheel" => CrackedGear::Wheel,
-            _ => return Err(GearError::parameter("gear", f64::NAN, "\"pinion\" or \"wheel\"")),
+        self.spec_on(None)
+    }
+}
+
+#[derive(FromPyObject)]
+pub struct PySystem {
+    #[pyo3(attribute)]
+    pinion_mass: f64,
+    #[pyo3(attribute)]
+    wheel_mass: f64,
+    #[pyo3(attribute)]
+    pinion_inertia: f64,
+    #[pyo3(attribute)]
+    wheel_inertia: f64,
+    #[pyo3(attribute)]
+    motor_inertia: f64,
+    #[pyo3(attribute)]
+    load_inertia: f64,
+    #[pyo3(attribute)]
+    bearing_stiffness: f64,
+    #[pyo3(attribute)]
+    bearing_damping: f64,
+    #[pyo3(attribute)]
+    motor_coupling_stiffness: f64,
+    #[pyo3(attribute)]
+    load_coupling_stiffness: f64,
+    #[pyo3(attribute)]
+    motor_coupling_damping: f64,
+    #[pyo3(attribute)]
+    load_coupling_damping: f64,
+    #[pyo3(attribute)]
+    motor_torque: f64,
+    #[pyo3(attribute)]
+    pinion_speed: f64,
+    #[pyo3(attribute)]
+    mesh_damping: String,
+    #[pyo3(attribute)]
+    mesh_damping_ratio: f64,
+    #[pyo3(attribute)]
+    friction_coefficient: f64,
+    #[pyo3(attribute)]
+    friction_split: String,
+    #[pyo3(attribute)]
+    backlash: f64,
+    #[pyo3(attribute)]
+    contact_gated_damping: bool,
+    #[pyo3(attribute)]
+    deadzone_on: String,
+    #[pyo3(attribute)]
+    radius: String,
+    #[pyo3(attribute)]
+    load: String,
+    #[pyo3(attribute)]
+    tvms: String,
+    #[pyo3(attribute)]
+    rectangular_pair_stiffness: f64,
+    #[pyo3(attribute)]
+    root_model: String,
+}
+
+impl PySystem {
+    /// The kernel's parameters; the option strings are parsed by their enums, which name the
+    /// valid choices when one is not.
+    pub fn params(&self) -> Result<(DynamicsParams, Tvms), GearError> {
+        let p = DynamicsParams {
+            pinion_mass: self.pinion_mass,
+            wheel_mass: self.wheel_mass,
+            pinion_inertia: self.pinion_inertia,
+            wheel_inertia: self.wheel_inertia,
+            motor_inertia: self.motor_inertia,
+            load_inertia: self.load_inertia,
+            bearing_stiffness: self.bearing_stiffness,
+            bearing_damping: self.bearing_damping,
+            motor_coupling_stiffness: self.motor_coupling_stiffness,
+            load_coupling_stiffness: self.load_coupling_stiffness,
+            motor_coupling_damping: self.motor_coupling_damping,
+            load_coupling_damping: self.load_coupling_damping,
+            motor_torque: self.motor_torque,
+            pinion_speed: self.pinion_speed,
+            mesh_damping: self.mesh_damping.parse()?,
+            mesh_damping_ratio: self.mesh_damping_ratio,
+            friction_coefficient: self.friction_coefficient,
+            friction_split: self.friction_split.parse()?,
+            backlash: self.backlash,
+            contact_gated_damping: self.contact_gated_damping,
+            deadzone: self.deadzone_on.parse()?,
+            radius: self.radius.parse()?,
+            load: self.load.parse()?,
         };
-        let size = match self.measured_from.as_str() {
-            "root" => CrackSize::Depth(self.depth),
-            "centre_line" => CrackSize::Stage2(self.depth),
-            _ => return Err(GearError::parameter("measured_from", f64::NAN, "\"root\" or \"centre_line\"")),
-        };
-        Ok(CrackSpec { gear, tooth: self.tooth, angle: self.angle, size })
+        let tvms = Tvms::new(self.tvms.parse()?, self.root_model.parse()?, self.rectangular_pair_stiffness)?;
+        Ok((p, tvms))
     }
 }

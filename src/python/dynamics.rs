@@ -1,132 +1,20 @@
-//! Bindings of the dynamics kernel. The Python `System` dataclass has validated every field;
-//! here they are read by attribute, and a simulation (one or a batch on rayon) runs on the
+//! Bindings of the dynamics kernel. The `System` dataclass was checked when it was built
+//! (`checks`); here its fields are read by attribute (`args`), and a simulation (one or a batch on rayon) runs on the
 //! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
 //! which cancels the kernel through an AtomicBool it polls once per step.
-use super::args::{PyCrack, PyGear};
+use super::args::{PyCrack, PyGear, PySystem};
 use super::errors::{solver_error, to_py};
 use super::runtime::{internal, interruptible, pool, rows};
 use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
 use crate::dynamics::curve::StiffnessCurve;
-use crate::dynamics::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
 use crate::dynamics::record::Outputs;
-use crate::dynamics::simulate::{self as kernel, Method, Sampling, Tvms};
+use crate::dynamics::simulate::{self as kernel, Method, Sampling};
 use crate::error::GearError;
-use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::sync::atomic::Ordering;
-
-#[derive(FromPyObject)]
-pub struct PySystem {
-    #[pyo3(attribute)]
-    pinion_mass: f64,
-    #[pyo3(attribute)]
-    wheel_mass: f64,
-    #[pyo3(attribute)]
-    pinion_inertia: f64,
-    #[pyo3(attribute)]
-    wheel_inertia: f64,
-    #[pyo3(attribute)]
-    motor_inertia: f64,
-    #[pyo3(attribute)]
-    load_inertia: f64,
-    #[pyo3(attribute)]
-    bearing_stiffness: f64,
-    #[pyo3(attribute)]
-    bearing_damping: f64,
-    #[pyo3(attribute)]
-    motor_coupling_stiffness: f64,
-    #[pyo3(attribute)]
-    load_coupling_stiffness: f64,
-    #[pyo3(attribute)]
-    motor_coupling_damping: f64,
-    #[pyo3(attribute)]
-    load_coupling_damping: f64,
-    #[pyo3(attribute)]
-    motor_torque: f64,
-    #[pyo3(attribute)]
-    pinion_speed: f64,
-    #[pyo3(attribute)]
-    mesh_damping: String,
-    #[pyo3(attribute)]
-    mesh_damping_ratio: f64,
-    #[pyo3(attribute)]
-    friction_coefficient: f64,
-    #[pyo3(attribute)]
-    friction_split: String,
-    #[pyo3(attribute)]
-    backlash: f64,
-    #[pyo3(attribute)]
-    contact_gated_damping: bool,
-    #[pyo3(attribute)]
-    deadzone_on: String,
-    #[pyo3(attribute)]
-    radius: String,
-    #[pyo3(attribute)]
-    load: String,
-    #[pyo3(attribute)]
-    tvms: String,
-    #[pyo3(attribute)]
-    rectangular_pair_stiffness: f64,
-    #[pyo3(attribute)]
-    root_model: String,
-}
-
-fn option<T: Copy>(name: &'static str, value: &str, options: &[(&str, T)]) -> Result<T, GearError> {
-    options
-        .iter()
-        .find(|(k, _)| *k == value)
-        .map(|(_, v)| *v)
-        .ok_or_else(|| GearError::parameter(name, f64::NAN, format!("one of {:?}", options.iter().map(|o| o.0).collect::<Vec<_>>())))
-}
-
-impl PySystem {
-    fn params(&self) -> Result<(DynamicsParams, Tvms), GearError> {
-        let p = DynamicsParams {
-            pinion_mass: self.pinion_mass,
-            wheel_mass: self.wheel_mass,
-            pinion_inertia: self.pinion_inertia,
-            wheel_inertia: self.wheel_inertia,
-            motor_inertia: self.motor_inertia,
-            load_inertia: self.load_inertia,
-            bearing_stiffness: self.bearing_stiffness,
-            bearing_damping: self.bearing_damping,
-            motor_coupling_stiffness: self.motor_coupling_stiffness,
-            load_coupling_stiffness: self.load_coupling_stiffness,
-            motor_coupling_damping: self.motor_coupling_damping,
-            load_coupling_damping: self.load_coupling_damping,
-            motor_torque: self.motor_torque,
-            pinion_speed: self.pinion_speed,
-            mesh_damping: option(
-                "mesh_damping",
-                &self.mesh_damping,
-                &[("proportional", MeshDamping::Proportional), ("constant", MeshDamping::Constant), ("sqrt", MeshDamping::Sqrt)],
-            )?,
-            mesh_damping_ratio: self.mesh_damping_ratio,
-            friction_coefficient: self.friction_coefficient,
-            friction_split: option(
-                "friction_split",
-                &self.friction_split,
-                &[("stiffness", FrictionSplit::Stiffness), ("equal", FrictionSplit::Equal), ("single", FrictionSplit::Single)],
-            )?,
-            backlash: self.backlash,
-            contact_gated_damping: self.contact_gated_damping,
-            deadzone: option("deadzone_on", &self.deadzone_on, &[("full", DeadZone::Full), ("torsional", DeadZone::Torsional)])?,
-            pitch_radius_lever: option("radius", &self.radius, &[("base", false), ("pitch", true)])?,
-            load: option("load", &self.load, &[("balanced", Load::Balanced), ("viscous", Load::Viscous)])?,
-        };
-        let root = option("root_model", &self.root_model, &[("block", RootModel::Block), ("tian", RootModel::Tian)])?;
-        let tvms = option("tvms", &self.tvms, &[("potential_energy", 0u8), ("rectangular", 1u8), ("constant", 2u8)])?;
-        let tvms = match tvms {
-            0 => Tvms::PotentialEnergy(root),
-            1 => Tvms::Rectangular(self.rectangular_pair_stiffness),
-            _ => Tvms::Constant(root),
-        };
-        Ok((p, tvms))
-    }
-}
 
 /// The samples the kernel computes: t_k = k / fs for k in [first, first + count).
 #[derive(FromPyObject)]
@@ -192,24 +80,19 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
     let crack = c.crack.as_ref().map(|c| c.spec()).transpose()?;
     let vector = |name: &'static str, v: &[f64]| {
         if v.len() != 16 || !v.iter().all(|x| x.is_finite()) {
-            return Err(GearError::parameter(name, v.len() as f64, "16 finite values (one per state)"));
+            return Err(GearError::count(name, v.len(), "16 finite values (one per state)"));
         }
         Ok(SVector::<f64, 16>::from_iterator(v.iter().copied()))
     };
     let atol = vector("atol", &c.atol)?;
     let initial_state = c.initial_state.as_deref().map(|v| vector("initial_state", v)).transpose()?;
-    let method = match c.method.as_str() {
-        "dop853" => MethodChoice::Dop853,
-        "radau" => MethodChoice::Radau,
-        "auto" => MethodChoice::Auto,
-        _ => return Err(GearError::parameter("method", f64::NAN, "\"auto\", \"dop853\" or \"radau\"")),
-    };
+    let method: MethodChoice = c.method.parse()?;
     let outputs = match &c.outputs {
         None => Outputs::ALL,
         Some(o) => Outputs::select(&o.states, &o.accelerations, &o.mesh)?,
     };
     let decimation = match c.decimation {
-        0 => return Err(GearError::parameter("decimation", 0.0, "a factor >= 1")),
+        0 => return Err(GearError::count("decimation", 0, "a factor >= 1")),
         1 => None,
         factor => Some(Decimation { factor, samples: c.count }),
     };

@@ -5,6 +5,7 @@
 use pyo3::prelude::*;
 
 mod args;
+mod checks;
 mod dynamics;
 mod errors;
 mod runtime;
@@ -17,6 +18,8 @@ mod _core {
 
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
+    #[pymodule_export]
+    use super::checks::{check_crack, check_frequencies, check_gear, check_option, check_system, options};
     #[pymodule_export]
     use super::dynamics::{check_case, pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]

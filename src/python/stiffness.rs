@@ -1,6 +1,6 @@
 //! Bindings of the stiffness kernels. Inputs are read from the attributes of the Python
-//! `Gear` and `Crack` dataclasses (`args`); the Python layer has already validated them, the
-//! kernels check again and their errors map onto `gearsim.errors`.
+//! `Gear` and `Crack` dataclasses (`args`), which were checked when they were built
+//! (`checks`); the kernels check again and their errors map onto `gearsim.errors`.
 use super::args::{PyCrack, PyGear};
 use super::errors::to_py;
 use super::runtime::{internal, rows};
@@ -15,11 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 fn root_model(name: &str) -> Result<RootModel, GearError> {
-    match name {
-        "block" => Ok(RootModel::Block),
-        "tian" => Ok(RootModel::Tian),
-        _ => Err(GearError::parameter("root_model", f64::NAN, "\"block\" or \"tian\"")),
-    }
+    name.parse()
 }
 
 fn build(pinion: &PyGear, wheel: &PyGear, root: &str, crack: Option<&PyCrack>) -> Result<PairModel, GearError> {
