@@ -14,8 +14,13 @@ from ..stiffness.crack import Crack
 from ..errors import ParameterError, ParameterTypeError
 from ..stiffness.geometry import GearPair
 from .curve import PairStiffnessCurve
+from .masses import MASS_FIELDS, STEEL_DENSITY, check_density, resolve_masses
 
 __all__ = ["System"]
+
+#: Default of the mass and inertia fields: derived from the pair (see :mod:`.masses`).
+_DERIVED: Any = None
+_SOURCES = ("given", "paper", "derived")
 
 _CHOICES = {
     "mesh_damping": ("proportional", "constant", "sqrt"),
@@ -54,20 +59,31 @@ _NON_NEGATIVE = {
 class System:
     """Every parameter of the 8-DOF model (motor; pinion x, y, theta; wheel x, y, theta; load).
 
-    Defaults are the paper's Tables 1-2 with the corrections of the dynamics specification;
-    each is marked paper (as printed), corrected (printed value garbled or swapped) or
-    assumed (not in the paper).
+    Defaults are the paper's Tables 1-2 as corrected in docs/dynamics.md §11; each is marked
+    paper (as printed), corrected (printed value garbled or swapped) or assumed (not in the
+    paper).
 
     Parameters
     ----------
     pair : GearPair
         The gears; default :meth:`GearPair.paper` (paper, bore radius assumed).
-    pinion_mass, wheel_mass : float
-        0.3083 / 0.4439 kg (corrected: the paper's Table 2 swaps them; steel discs of the pitch
-        radius, 20 mm wide).
-    pinion_inertia, wheel_inertia : float
-        0.963e-4 / 1.998e-4 kg m^2 (corrected: 1/2 m r^2 of those discs; the paper prints
-        0.96e-4 and 2e-3).
+    pinion_mass, wheel_mass : float, optional
+        Gear masses (kg). Not given (None, the default): for the paper's pair in steel the paper's 0.3083 / 0.4439
+        kg (corrected: its Table 2 swaps them; solid steel discs of the pitch radius, 20 mm
+        wide); for any other pair or density **derived from the geometry**: each gear a disc
+        of its pitch radius r with its bore r_b, m = density pi (r^2 - r_b^2) b
+        (:func:`gearsim.dynamics.masses.gear_body`). For the paper's pair that rule gives
+        0.2589 / 0.3946 kg, 16 % / 11 % below the paper's, whose discs have no bore.
+    pinion_inertia, wheel_inertia : float, optional
+        Polar moments of inertia (kg m^2). Not given (None): the paper's 0.963e-4 / 1.998e-4 kg m^2
+        (corrected: 1/2 m r^2 of those discs; the paper prints 0.96e-4 and 2e-3) for its pair
+        in steel, otherwise derived, J = m (r^2 + r_b^2) / 2 (0.9387e-4 / 1.9729e-4 kg m^2
+        for the paper's pair, 2.5 % / 1.3 % below the paper's). A given mass does not change
+        the derived inertia: give both to scale a gear.
+    density : float
+        Density of both gear bodies (kg/m^3), 7850 (steel); only used for derived masses and
+        inertias. Must be > 0; outside 800-23000 kg/m^3 (a density in g/cm^3?) a
+        :class:`~gearsim.errors.ValidityWarning`.
     motor_inertia, load_inertia : float
         0.0043 / 0.0045 kg m^2 (assumed: Chaari et al. 2012; not in the paper).
     bearing_stiffness, bearing_damping : float
@@ -114,21 +130,37 @@ class System:
     root_model : {"block", "tian"}
         Root model of the potential-energy TVMS (see :mod:`gearsim.stiffness`).
 
+    Attributes
+    ----------
+    mass_source : str
+        Where the masses and inertias come from, shown in the repr: ``"paper"``,
+        ``"derived"``, ``"given"``, or per field when they differ (``"pinion_mass given;
+        wheel_mass, pinion_inertia, wheel_inertia derived"``); :attr:`mass_sources` per field.
+
     Examples
     --------
     >>> import gearsim
     >>> s = gearsim.System.paper()
-    >>> s.pinion_rpm, s.mesh_frequency
-    (2400.0, 1000.0)
+    >>> s.pinion_rpm, s.mesh_frequency, s.pinion_mass, s.mass_source
+    (2400.0, 1000.0, 0.3083, 'paper')
     >>> s.replace(friction_coefficient=0.06).friction_coefficient
     0.06
+    >>> g = dict(module=3e-3, face_width=25e-3)
+    >>> pair = gearsim.GearPair(gearsim.Gear(20, bore_radius=10e-3, **g), gearsim.Gear(40, bore_radius=20e-3, **g))
+    >>> own = gearsim.System.paper(pair=pair, pinion_rpm=3000)
+    >>> round(own.pinion_mass, 4), round(own.wheel_mass, 4), own.mass_source
+    (0.4932, 1.9729, 'derived')
+    >>> own.replace(wheel_mass=2.0).mass_source
+    'wheel_mass given; pinion_mass, pinion_inertia, wheel_inertia derived'
     """
 
     pair: GearPair = field(default_factory=GearPair.paper)
-    pinion_mass: float = 0.3083
-    wheel_mass: float = 0.4439
-    pinion_inertia: float = 0.963e-4
-    wheel_inertia: float = 1.998e-4
+    pinion_mass: float = _DERIVED
+    wheel_mass: float = _DERIVED
+    pinion_inertia: float = _DERIVED
+    wheel_inertia: float = _DERIVED
+    density: float = STEEL_DENSITY
+    mass_source: str = field(init=False, compare=False)
     motor_inertia: float = 0.0043
     load_inertia: float = 0.0045
     bearing_stiffness: float = 6.56e8
@@ -151,10 +183,16 @@ class System:
     tvms: Literal["potential_energy", "rectangular", "constant"] = "potential_energy"
     rectangular_pair_stiffness: float = 2.3e8
     root_model: Literal["block", "tian"] = "block"
+    _mass_sources: tuple[str, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.pair, GearPair):
             raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(self.pair).__name__}")
+        object.__setattr__(self, "density", check_density(self.density))
+        masses, sources = resolve_masses(self.pair, self.density, {n: getattr(self, n) for n in MASS_FIELDS})
+        for name, value in masses.items():
+            object.__setattr__(self, name, value)
+        self._set_mass_sources(sources)
         for name, unit in _POSITIVE.items():
             object.__setattr__(self, name, v.positive(name, getattr(self, name), unit))
         for name, unit in _NON_NEGATIVE.items():
@@ -167,15 +205,66 @@ class System:
         if not isinstance(self.contact_gated_damping, bool):
             raise ParameterTypeError(f"contact_gated_damping must be a bool, got {self.contact_gated_damping!r}")
 
+    def _set_mass_sources(self, sources: dict[str, str]) -> None:
+        object.__setattr__(self, "_mass_sources", tuple(sources[n] for n in MASS_FIELDS))
+        kinds = [k for k in _SOURCES if k in sources.values()]
+        summary = "; ".join(
+            f"{', '.join(n for n in MASS_FIELDS if sources[n] == kind)} {kind}" for kind in kinds
+        ) if len(kinds) > 1 else kinds[0]
+        object.__setattr__(self, "mass_source", summary)
+
+    @property
+    def mass_sources(self) -> dict[str, str]:
+        """Source of each mass and inertia: ``"given"``, ``"paper"`` or ``"derived"``."""
+        return dict(zip(MASS_FIELDS, self._mass_sources))
+
     @classmethod
-    def paper(cls, *, pinion_rpm: float = 2400.0, **changes: Any) -> System:
-        """The paper's system (Tables 1-2, corrected), at ``pinion_rpm`` rev/min, with any
-        field changed by keyword."""
-        rpm = v.positive("pinion_rpm", pinion_rpm, "rev/min")
-        return cls(pinion_speed=rpm * 2.0 * math.pi / 60.0, **changes)
+    def paper(cls, *, pinion_rpm: float | None = None, **changes: Any) -> System:
+        """The paper's system (Tables 1-2, corrected), with any field changed by keyword.
+
+        Parameters
+        ----------
+        pinion_rpm : float, optional
+            Pinion speed in rev/min (2400 by default); or give ``pinion_speed`` in rad/s,
+            not both.
+        **changes
+            Any field of :class:`System` (``pair``, ``pinion_speed``, ``motor_torque``, ...).
+            A ``pair`` other than the paper's gets derived masses and inertias.
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> gearsim.System.paper(pinion_rpm=3000).mesh_frequency
+        1250.0
+        >>> round(gearsim.System.paper(pinion_speed=100.0).pinion_rpm, 3)
+        954.93
+        """
+        if pinion_rpm is not None:
+            if "pinion_speed" in changes:
+                raise ParameterError(f"pinion_rpm = {pinion_rpm!r} and pinion_speed = {changes['pinion_speed']!r} "
+                                     f"are both given: give one (rev/min or rad/s)")
+            changes["pinion_speed"] = v.positive("pinion_rpm", pinion_rpm, "rev/min") * 2.0 * math.pi / 60.0
+        return cls(**changes)
 
     def replace(self, **changes: Any) -> System:
-        """A copy with some fields changed (``dataclasses.replace``)."""
+        """A copy with some fields changed (``dataclasses.replace``).
+
+        Masses and inertias that were not given are derived again from the new pair and
+        density (use this rather than ``dataclasses.replace``, which would pass them on as
+        given).
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> g = dict(module=3e-3, face_width=25e-3)
+        >>> pair = gearsim.GearPair(gearsim.Gear(20, bore_radius=10e-3, **g), gearsim.Gear(40, bore_radius=20e-3, **g))
+        >>> s = gearsim.System.paper().replace(pair=pair)
+        >>> round(s.pinion_mass, 4), s.mass_source
+        (0.4932, 'derived')
+        """
+        for name, source in self.mass_sources.items():
+            if source != "given":
+                changes.setdefault(name, None)
         return replace(self, **changes)
 
     @property
@@ -199,21 +288,34 @@ class System:
         return self.pinion_rotation_frequency * self.pair.pinion.teeth / self.pair.wheel.teeth
 
     def to_dict(self) -> dict[str, Any]:
-        """Every parameter as plain Python values (the gear pair as nested dicts)."""
+        """Every parameter as plain Python values (the gear pair as nested dicts), and the
+        source of each mass and inertia as ``mass_sources``."""
         out: dict[str, Any] = {}
         for f in fields(self):
-            value = getattr(self, f.name)
-            out[f.name] = value.to_dict() if isinstance(value, GearPair) else value
+            if f.init:
+                value = getattr(self, f.name)
+                out[f.name] = value.to_dict() if isinstance(value, GearPair) else value
+        out["mass_sources"] = self.mass_sources
         return out
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> System:
-        """Inverse of :meth:`to_dict`."""
+        """Inverse of :meth:`to_dict`: the stored masses and inertias as they are, with their
+        sources (a dict without ``mass_sources`` gives them as given)."""
         from ..stiffness.geometry import Gear
 
         d = dict(d)
         pair = d.pop("pair")
-        return cls(GearPair(Gear(**pair["pinion"]), Gear(**pair["wheel"])), **d)
+        sources = d.pop("mass_sources", None)
+        d.pop("mass_source", None)
+        system = cls(GearPair(Gear(**pair["pinion"]), Gear(**pair["wheel"])), **d)
+        if sources is not None:
+            if not isinstance(sources, dict) or set(sources) != set(MASS_FIELDS) or not all(
+                    s in _SOURCES for s in sources.values()):
+                raise ParameterError(f"mass_sources = {sources!r} is out of range: a dict of {', '.join(MASS_FIELDS)} "
+                                     f"to one of {', '.join(_SOURCES)}")
+            system._set_mass_sources(sources)
+        return system
 
     def pair_stiffness_curve(self, crack: Crack | None = None) -> PairStiffnessCurve:
         """The single-pair stiffness k(s) the dynamics interpolates (healthy, or the pair

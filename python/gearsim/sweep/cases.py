@@ -23,7 +23,7 @@ from ..dynamics.system import System
 
 __all__ = ["PARAMETERS"]
 
-_SYSTEM = tuple(f.name for f in fields(System) if f.name != "pair")
+_SYSTEM = tuple(f.name for f in fields(System) if f.init and f.name != "pair")
 _CRACK = {"crack_depth": "depth", "crack_angle": "angle", "crack_tooth": "tooth", "crack_gear": "gear",
           "crack_measured_from": "measured_from"}
 _SIMULATE = ("duration", "fs", "transient", "rtol", "atol", "method", "output", "max_steps", "outputs")
