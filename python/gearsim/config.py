@@ -16,6 +16,10 @@ The format (SI units; every section and key optional; a missing gear is the pape
 
     [system]            # gearsim.System fields (the pair comes from [pinion] and [wheel])
     pinion_rpm = 2400       # or pinion_speed in rad/s
+    density = 7850.0        # kg/m^3 of the gear bodies: masses and inertias are derived
+                            # from the gears, except for the paper's pair in steel, which
+                            # keeps the paper's (see gearsim.System, docs/dynamics.md §11)
+    # pinion_mass = 0.49    # kg; wheel_mass, pinion_inertia, wheel_inertia (kg m^2): override
     motor_torque = 20.0     # N m
     friction_coefficient = 0.06
     backlash = 0.0          # half gap, m
@@ -73,7 +77,7 @@ from .errors import ConfigError, GearsimError
 from .stiffness.geometry import Gear, GearPair
 from .dynamics.system import System
 
-__all__ = ["RunConfig", "load_config", "read_toml"]
+__all__ = ["RunConfig", "load_config", "read_pair", "read_toml"]
 
 _SIMULATE = {"duration": float, "fs": float, "transient": float, "rtol": float, "atol": float,
              "output": ("points", "measured"), "method": ("auto", "dop853", "radau"), "max_steps": int,
@@ -137,15 +141,20 @@ def _check_type(where: str, key: str, value: Any, expected: Any) -> Any:
     raise ConfigError(f"{where} {key}: unsupported type")  # pragma: no cover - schema is fixed
 
 
+def _at(path: str) -> str:
+    # Messages start with the file; the sweep's reader leaves it to its caller.
+    return f"{path}: " if path else ""
+
+
 def _section(path: str, name: str, table: Any) -> dict[str, Any]:
-    where = f"{path}: [{name}]"
+    where = f"{_at(path)}[{name}]"
     if not isinstance(table, dict):
-        raise ConfigError(f"{path}: {name} must be a table ([{name}]), got {table!r}")
+        raise ConfigError(f"{_at(path)}{name} must be a table ([{name}]), got {table!r}")
     schema = _SECTIONS[name]
     out = {}
     for key, value in table.items():
         if key not in schema:
-            raise ConfigError(f"{path}: unknown key [{name}] {key}; valid keys: {', '.join(schema)}")
+            raise ConfigError(f"{_at(path)}unknown key [{name}] {key}; valid keys: {', '.join(schema)}")
         out[key] = _check_type(where, key, value, schema[key])
     return out
 
@@ -154,9 +163,9 @@ def _build(path: str, name: str, make: Any, values: dict[str, Any]) -> Any:
     try:
         return make(**values)
     except GearsimError as e:
-        raise ConfigError(f"{path}: [{name}] {e}") from None
+        raise ConfigError(f"{_at(path)}[{name}] {e}") from None
     except TypeError as e:  # a required key is missing
-        raise ConfigError(f"{path}: [{name}] {e}") from None
+        raise ConfigError(f"{_at(path)}[{name}] {e}") from None
 
 
 def _gear(path: str, name: str, values: dict[str, Any], default: Gear) -> Gear:
@@ -164,13 +173,48 @@ def _gear(path: str, name: str, values: dict[str, Any], default: Gear) -> Gear:
         return default
     if "pressure_angle_deg" in values:
         if "pressure_angle" in values:
-            raise ConfigError(f"{path}: [{name}] give pressure_angle (rad) or pressure_angle_deg, not both")
+            raise ConfigError(f"{_at(path)}[{name}] give pressure_angle (rad) or pressure_angle_deg, not both")
         values["pressure_angle"] = math.radians(values.pop("pressure_angle_deg"))
     for key in ("teeth", "module", "face_width", "bore_radius"):
         if key not in values:
-            raise ConfigError(f"{path}: [{name}] missing key {key} (a gear needs teeth, module, face_width and "
+            raise ConfigError(f"{_at(path)}[{name}] missing key {key} (a gear needs teeth, module, face_width and "
                               f"bore_radius)")
     return _build(path, name, Gear, values)
+
+
+def read_pair(tables: dict[str, Any], source: str = "") -> GearPair:
+    """The gear pair of a configuration's ``[pinion]`` and ``[wheel]`` tables (keys in the
+    module docstring; the paper's gear where a table is absent): the one reader of
+    ``gearsim simulate``, ``gearsim stiffness`` and ``gearsim sweep``.
+
+    Parameters
+    ----------
+    tables : dict
+        The parsed TOML file (other tables are ignored).
+    source : str
+        The file, put in front of error messages (none when empty).
+
+    Raises
+    ------
+    gearsim.errors.ConfigError
+        Unknown key, wrong type, missing key, or gears that are invalid or do not mesh.
+
+    Examples
+    --------
+    >>> from gearsim.config import read_pair
+    >>> pair = read_pair({"pinion": {"teeth": 20, "module": 3e-3, "face_width": 0.025, "bore_radius": 0.01},
+    ...                   "wheel": {"teeth": 40, "module": 3e-3, "face_width": 0.025, "bore_radius": 0.02}})
+    >>> pair.pinion.teeth, pair.wheel.teeth, pair.wheel.pitch_radius
+    (20, 40, 0.06)
+    >>> read_pair({"pinion": {"teth": 20}}, "gears.toml")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    gearsim.errors.ConfigError: gears.toml: unknown key [pinion] teth; valid keys: teeth, module, ...
+    """
+    paper = GearPair.paper()
+    gears = {name: _gear(source, name, _section(source, name, tables.get(name, {})), default)
+             for name, default in (("pinion", paper.pinion), ("wheel", paper.wheel))}
+    return _build(source, "pinion/wheel", GearPair, gears)
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
@@ -236,11 +280,8 @@ def load_config(path: str | Path) -> RunConfig:
     for name in data:
         if name not in _SECTIONS:
             raise ConfigError(f"{where}: unknown section [{name}]; valid sections: {', '.join(_SECTIONS)}")
+    pair = read_pair(data, where)
     sec = {name: _section(where, name, data.get(name, {})) for name in _SECTIONS}
-    paper = GearPair.paper()
-    pinion = _gear(where, "pinion", sec["pinion"], paper.pinion)
-    wheel = _gear(where, "wheel", sec["wheel"], paper.wheel)
-    pair = _build(where, "pinion/wheel", GearPair, {"pinion": pinion, "wheel": wheel})
     sysvals = sec["system"]
     if "pinion_rpm" in sysvals:
         if "pinion_speed" in sysvals:

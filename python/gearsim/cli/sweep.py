@@ -3,8 +3,21 @@ TOML file, run locally or on a Dask scheduler, into a resumable store.
 
 The file (every table but one of ``[grid]`` / ``[[cases]]`` optional)::
 
+    [pinion]              # the gears, as in gearsim.config (the paper's gear where absent)
+    teeth = 20
+    module = 3e-3           # m
+    face_width = 0.025      # m
+    bore_radius = 0.01      # m
+
+    [wheel]
+    teeth = 40
+    module = 3e-3
+    face_width = 0.025
+    bore_radius = 0.02
+
     [system]              # fields of System.paper() to change (and pinion_rpm)
     motor_torque = 20.0
+    density = 7850.0        # kg/m^3: masses and inertias derived from the gears (gearsim.System)
 
     [grid]                # name = value or [values]: the Cartesian product (gearsim.sweep)
     crack_depth = [0.0, 1.0e-3]
@@ -37,7 +50,7 @@ from typing import Any
 from .. import _validate as v
 from ..errors import ConfigError, GearsimError, ParameterTypeError, SweepError
 
-_TABLES = ("system", "grid", "cases", "features", "sweep")
+_TABLES = ("pinion", "wheel", "system", "grid", "cases", "features", "sweep")
 _SWEEP_KEYS = ("batch_size", "keep_signals", "n_threads")
 
 
@@ -73,7 +86,7 @@ def load_config(path: Path) -> dict[str, Any]:
     from ..features import Features
     from ..dynamics.system import System
 
-    from ..config import read_toml
+    from ..config import read_pair, read_toml
 
     config = read_toml(path)
     for key in config:
@@ -81,10 +94,12 @@ def load_config(path: Path) -> dict[str, Any]:
             raise ConfigError(f"{key}: unknown table; valid: {', '.join(_TABLES)}")
     if ("grid" in config) == ("cases" in config):
         raise ConfigError("grid: give exactly one of [grid] and [[cases]]")
+    pair = read_pair(config)  # the gear reader of gearsim.config; the caller names the file
     system = dict(_table(config, "system"))
-    rpm = system.pop("pinion_rpm", None)
+    if "pair" in system:
+        raise ConfigError("system.pair: give the gears as [pinion] and [wheel] tables")
     try:
-        base = System.paper(**system) if rpm is None else System.paper(pinion_rpm=rpm, **system)
+        base = System.paper(pair=pair, **system)
     except (GearsimError, ValueError) as e:  # before TypeError: ParameterTypeError is both
         raise ConfigError(f"system: {e}") from None
     except TypeError as e:
