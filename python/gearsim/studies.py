@@ -234,7 +234,7 @@ def backlash(values: Sequence[float] = BACKLASH_VALUES, *, system: System | None
              progress: Callable[[str], None] | None = None) -> Study:
     """The spectrum against the backlash half gap b (the paper's Figs. 10, 13 and 14).
 
-    With the dead zone on the full mesh deflection (the dynamics spec's correction), backlash
+    With the dead zone on the full mesh deflection (docs/dynamics.md §4), backlash
     changes the response only when the teeth separate; at the paper's operating point
     (20 N m, 2400 rpm) they never do, so b only shifts the mean deflection and the spectra are
     equal for every b. ``Study.contact_lost`` tells whether separation happened.

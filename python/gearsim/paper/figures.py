@@ -146,7 +146,7 @@ def friction(run: _Run, study: Study, system: System) -> None:
         {"mu": study.values, "x_acc_at_1000_hz_m_s2": h1, "x_acc_sum_5_harmonics_m_s2": total,
          "per_unit_mu_at_1000_hz": h1[nz] / study.values[nz]},
         reproduced=bool(_increasing(h1) and _increasing(total)),
-        note="per_unit_mu shows how close to linear in mu the growth is (dynamics spec 10.6)."))
+        note="per_unit_mu shows how close to linear in mu the growth is (docs/dynamics.md §14)."))
 
 
 def backlash_healthy(run: _Run, study: Study) -> None:
@@ -164,7 +164,7 @@ def backlash_healthy(run: _Run, study: Study) -> None:
         reproduced=bool(change > MATERIAL),
         note=("Reproduced: the spectrum changes with b." if change > MATERIAL else
               "Not reproduced by gearsim's corrected model: with the dead zone on the full mesh deflection "
-              "(dynamics spec 3) the teeth never separate at 20 N m and 2400 rpm (the dynamic deflection stays "
+              "(docs/dynamics.md §4) the teeth never separate at 20 N m and 2400 rpm (the dynamic deflection stays "
               "above 1.4 um of 2.4 um mean, also at speeds up to 15000 rpm), so b only shifts the mean "
               "deflection and the spectrum is unchanged. The paper's impacts need a separation the corrected "
               "equations do not produce here.")))
@@ -269,7 +269,7 @@ def time_frequency(run: _Run, tfrs: list[TimeFrequency], raw: TimeFrequency) -> 
         note="Time average of |S-transform| of the raw cracked signal (not the residual), 250-9000 Hz. "
              + ("" if abs(peak_f - 2000.0) <= 50.0 else
                 "Not reproduced: which mesh harmonic is strongest depends on where the model's modes sit (dynamics "
-                "spec 10.2: 5.4, 6.1-7.3 kHz); with the paper's parameters as corrected, the harmonics near those "
+                "docs/dynamics.md §12: 5.4, 6.1-7.3 kHz); with the paper's parameters as corrected, the harmonics near those "
                 "modes dominate, not 2000 Hz.")))
     sharper = {k: bool(contrast[k] > (1 + MATERIAL) * contrast["cwt"]) for k in ("spwvd", "stransform")}
     run.claims.append(Claim(
@@ -305,7 +305,7 @@ def crack_growth(run: _Run, study: Study) -> None:
     ser = np.array([row["sideband_energy_ratio"] for row in rec])
     run.claims.append(Claim(
         "indicators_track_crack", [name],
-        "(Beyond the paper) Condition indicators grow with the crack (Mohammed et al. 2015; dynamics spec 10.5).",
+        "(Beyond the paper) Condition indicators grow with the crack (Mohammed et al. 2015; docs/dynamics.md §13).",
         {"crack_length_m": study.values, "fm4": fm4, "sideband_energy_ratio": ser,
          "sidebands_m_s2": study.sidebands(3)},
         reproduced=bool(_increasing(study.sidebands(3)) and _increasing(ser)),

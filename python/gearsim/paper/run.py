@@ -11,7 +11,7 @@ Choices (the paper does not give them):
   b = 0 unless a figure varies them; friction runs use mu = 0.06.
 - Signals: the pinion's y (line of action) and x (friction direction) accelerations, recorded
   as an anti-aliased 20 kHz acquisition (``output="measured"``): point samples would fold the
-  ~13 kHz mesh mode into the band (dynamics spec 10.4).
+  ~13 kHz mesh mode into the band (docs/integrator.md §8).
 - Records: whole hunting periods (0.15 s, 0.3 s in the full run) after 0.1 s of transient, so
   40 Hz, 1000 Hz and every sideband k 1000 +- n 40 Hz fall on FFT bins.
 - Crack of the detection figures (11-18): pinion tooth 0, 45 deg, q2 = 0.8 mm (the middle of

@@ -2,7 +2,7 @@
 semantics) and the S-transform (PyPI ``stockwell`` convention), each limited to a band and a
 time decimation, with a memory check before anything is allocated.
 
-Both work on the analytic signal of a real input (signal spec 2): a real input's mirror image
+Both work on the analytic signal of a real input (docs/signal.md §2): a real input's mirror image
 at fs/2 - f would otherwise overlay the mesh harmonics.
 
 Every transform takes ``memory_limit`` (bytes); left at None it uses the module-wide limit of
@@ -130,7 +130,7 @@ def spwvd(
 ) -> TimeFrequency:
     """Smoothed pseudo Wigner-Ville distribution of the analytic signal of ``x``.
 
-    MATLAB Time-Frequency Toolbox ``tfrspwv`` semantics (signal spec 3.2): the lag window h is
+    MATLAB Time-Frequency Toolbox ``tfrspwv`` semantics (docs/signal.md §7): the lag window h is
     normalised to 1 at its centre, the time window g is renormalised over the samples inside
     the record, and row k is f = k fs / (2 n_freqs). The Python ``tftb`` port differs (it is
     off by one lag; tests/test_timefrequency.py documents it).
@@ -203,7 +203,7 @@ def stransform(
     dtype: str = "float64",
 ) -> TimeFrequency:
     """S-transform (Stockwell, Mansinha & Lowe 1996) by the frequency-domain algorithm, in the
-    PyPI ``stockwell`` v1.2 convention (signal spec 5.2, decision 12.1-2): analytic spectrum,
+    PyPI ``stockwell`` v1.2 convention (docs/signal.md §9): analytic spectrum,
     Gaussian windows exp(-2 pi^2 m^2 gamma^2 / k^2), row k at f = k fs / N, row 0 the mean, and
     |S| = A on the row of a cosine of amplitude A; Stockwell's 1996 phase.
 
