@@ -214,3 +214,14 @@ def test_simd_dispatch_is_bit_for_bit():
     env["GEARSIM_BASELINE_SIMD"] = "1"
     base = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
     assert fast == base and len(fast.strip()) == 64
+
+
+def test_a_measured_record_reruns_as_measured(tmp_path):
+    # rerun_arguments carried no output=, so a measured record re-ran as point samples
+    r = gearsim.simulate(PAPER, duration=0.005, output="measured")
+    back = gearsim.load(r.save(tmp_path / "measured.npz"))
+    assert back.output == "measured" and back.rerun_arguments()["output"] == "measured"
+    again = gearsim.simulate(**back.rerun_arguments())
+    np.testing.assert_array_equal(again.y_p_acc, r.y_p_acc)
+    points = gearsim.simulate(PAPER, duration=0.005)
+    assert points.output == "points" and not np.array_equal(points.y_p_acc, r.y_p_acc)

@@ -119,6 +119,8 @@ class Response:
         Solver work: right-hand-side evaluations, accepted and rejected steps, segments.
     outputs : tuple of str or None
         The signals kept (record order, ``dte`` as ``mesh_deflection``); None: every signal.
+    output : {"points", "measured"}
+        How the record was sampled (``output=`` of :func:`gearsim.simulate`).
     arrays : dict
         The record's arrays (:data:`ARRAYS`) as kept: a matrix holds the kept columns only.
     """
@@ -139,6 +141,7 @@ class Response:
     back_contact: bool
     stats: dict[str, int] = field(repr=False)
     outputs: tuple[str, ...] | None = None
+    output: str = "points"
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
     def _not_kept(self, name: str) -> ParameterError:
@@ -216,7 +219,7 @@ class Response:
     def to_dict(self) -> dict[str, Any]:
         """Arrays, inputs and solver statistics as plain objects (``crack`` as a dict)."""
         out = {k: getattr(self, k) for k in (
-            "t", "fs", "method", "rtol", "atol", "initial_state", "load_torque",
+            "t", "fs", "output", "method", "rtol", "atol", "initial_state", "load_torque",
             "mean_mesh_stiffness", "mesh_damping_coefficient", "stiffness_ratio", "contact_lost", "back_contact",
             "stats")}
         out.update(self.arrays)
@@ -248,6 +251,7 @@ class Response:
             initial_state=self.initial_state,
             method=self.method,
             outputs=self.outputs,
+            output=self.output,
         )
 
     def plot(self, signal: str = "y_p_acc", ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
@@ -319,6 +323,7 @@ def load(path: str | Path) -> Response | MeshStiffness:
             atol=arrays["atol"],
             initial_state=arrays["initial_state"],
             outputs=None if meta.get("outputs") is None else tuple(meta["outputs"]),  # absent before outputs=
+            output=meta.get("output", "points"),  # absent from older files, which were point samples or unmarked
             arrays={k: arrays[k] for k in ARRAYS if k in arrays},
         )
     except KeyError as e:

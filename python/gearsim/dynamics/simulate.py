@@ -170,7 +170,8 @@ class _Job:
             out = _decimate(out, self.first, self.count, self.fs, self.sampling.first)
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
         return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
-                        outputs=None if self.outputs is None else self.outputs.names, arrays=arrays, **out)
+                        outputs=None if self.outputs is None else self.outputs.names, output=self.output,
+                        arrays=arrays, **out)
 
 
 #: Sample counts are clamped here (about 6e13 s at 20 kHz): far above any memory limit, so
