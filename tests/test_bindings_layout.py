@@ -7,8 +7,12 @@ import re
 from pathlib import Path
 
 BINDINGS = Path(__file__).resolve().parents[1] / "src" / "python"
-DOMAINS = ("dynamics", "signal", "stiffness", "checks")
+DOMAINS = ("dynamics", "signal", "stiffness")
 SHARED = ("args", "errors", "runtime")
+
+
+def test_one_file_per_domain_plus_the_shared_ones():
+    assert sorted(p.stem for p in BINDINGS.glob("*.rs")) == sorted(DOMAINS + SHARED + ("mod",))
 
 
 def test_no_binding_file_imports_another_domain():

@@ -1,6 +1,6 @@
 //! Inputs that several binding files read: the Python `Gear`, `Crack` and `System`
 //! dataclasses, read by attribute. Python checks their types; the kernels check their ranges
-//! and options (at construction through `checks`, and again when they run), and their errors
+//! and options (at construction through the `check_*` functions, and again when they run), and their errors
 //! map onto `gearsim.errors`.
 use crate::dynamics::params::DynamicsParams;
 use crate::dynamics::simulate::Tvms;

@@ -1,5 +1,5 @@
-//! Bindings of the dynamics kernel. The `System` dataclass was checked when it was built
-//! (`checks`); here its fields are read by attribute (`args`), and a simulation (one or a batch on rayon) runs on the
+//! Bindings of the dynamics kernel. The `System` dataclass calls `check_system` when it is
+//! built; here its fields are read by attribute (`args`), and a simulation (one or a batch on rayon) runs on the
 //! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
 //! which cancels the kernel through an AtomicBool it polls once per step.
 use super::args::{PyCrack, PyGear, PySystem};
@@ -9,6 +9,7 @@ use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Ou
 use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::record::Outputs;
 use crate::dynamics::simulate::{self as kernel, Method, Sampling};
+use crate::stiffness::geometry::PairGeometry;
 use crate::error::GearError;
 use nalgebra::SVector;
 use numpy::IntoPyArray;
@@ -249,4 +250,20 @@ pub fn pair_stiffness_curve<'py>(
         }
     }
     Ok(out)
+}
+
+/// Checks a system's options and ranges on its gear pair, and, given a crack, that the
+/// stiffness model has a crack model; returns the warnings for likely unit slips.
+#[pyfunction]
+#[pyo3(signature = (system, pinion, wheel, crack=None))]
+pub fn check_system(py: Python<'_>, system: PySystem, pinion: PyGear, wheel: PyGear, crack: Option<PyCrack>) -> PyResult<Vec<String>> {
+    let run = || -> Result<Vec<String>, GearError> {
+        let (params, tvms) = system.params()?;
+        params.validate()?;
+        let crack = crack.as_ref().map(PyCrack::spec).transpose()?;
+        tvms.check_crack(crack.as_ref())?;
+        let pair = PairGeometry::new(pinion.spec(), wheel.spec())?;
+        Ok(params.implausible(&pair))
+    };
+    run().map_err(|e| to_py(py, e))
 }

@@ -1,11 +1,10 @@
 //! pyo3 bindings: the only place that knows about Python. One file per domain (dynamics,
 //! signal, stiffness), none importing another; what they share lives in `args` (inputs read
 //! by several domains), `errors` (the mapping onto `gearsim.errors`) and `runtime` (thread
-//! pool, interruptible runner, array helpers).
+//! pool, interruptible runner, array helpers, the option table).
 use pyo3::prelude::*;
 
 mod args;
-mod checks;
 mod dynamics;
 mod errors;
 mod runtime;
@@ -17,13 +16,13 @@ mod _core {
     use pyo3::prelude::*;
 
     #[pymodule_export]
-    use super::signal::{amplitude_spectrum, analytic_signal, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
+    use super::signal::{amplitude_spectrum, analytic_signal, check_frequencies, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
     #[pymodule_export]
-    use super::checks::{check_crack, check_frequencies, check_gear, check_option, check_system, options};
+    use super::runtime::{check_option, options};
     #[pymodule_export]
-    use super::dynamics::{check_case, pair_stiffness_curve, simulate, simulate_many};
+    use super::dynamics::{check_case, check_system, pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]
-    use super::stiffness::{crack_geometry, gear_geometry, iso6336, mesh_stiffness, pair_geometry, pair_stiffness};
+    use super::stiffness::{check_crack, check_gear, crack_geometry, gear_geometry, iso6336, mesh_stiffness, pair_geometry, pair_stiffness};
 
     #[allow(non_upper_case_globals)]
     #[pymodule_export]

@@ -1,9 +1,12 @@
 //! What every binding shares: the thread pool, the runner that releases the GIL and turns
 //! Ctrl-C into a cancellation of the kernel, and the conversion of the kernels' row-major
-//! buffers into numpy arrays.
+//! buffers into numpy arrays; and the table of every string option.
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
-use pyo3::exceptions::PyRuntimeError;
+use super::errors::to_py;
+use crate::error::GearError;
+use pyo3::exceptions::{PyKeyError, PyRuntimeError};
+use pyo3::types::{PyDict, PyTuple};
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Condvar, Mutex};
@@ -79,4 +82,25 @@ pub fn rows<T>(shape: (usize, usize), v: Vec<T>) -> PyResult<Array2<T>> {
 /// A row-major (rows, cols) buffer as a numpy array (no copy).
 pub fn array2<'py, T: numpy::Element>(py: Python<'py>, shape: (usize, usize), v: Vec<T>) -> PyResult<Bound<'py, PyAny>> {
     Ok(rows(shape, v)?.into_pyarray(py).into_any())
+}
+
+/// Checks that `value` is one of the names of the option `name` (a key of `options()`):
+/// the options that Python checks before it calls the kernel (before a batch starts, say).
+#[pyfunction]
+pub fn check_option(py: Python<'_>, name: &str, value: &str) -> PyResult<()> {
+    match crate::options::TABLE.iter().find(|(n, _)| *n == name) {
+        Some((_, names)) if names.contains(&value) => Ok(()),
+        Some((n, names)) => Err(to_py(py, GearError::choice(n, value, names))),
+        None => Err(PyKeyError::new_err(format!("gearsim internal error: no option named {name:?}"))),
+    }
+}
+
+/// Every string option: {parameter: (valid names, ...)}.
+#[pyfunction]
+pub fn options(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, choices) in crate::options::TABLE {
+        d.set_item(*name, PyTuple::new(py, choices.iter())?)?;
+    }
+    Ok(d)
 }

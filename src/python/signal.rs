@@ -1,6 +1,7 @@
-//! Bindings of the signal kernels (the Python layer validates the arguments first).
+//! Bindings of the signal kernels: Python checks the argument types, the kernels their ranges.
 use super::errors::to_py;
 use super::runtime::{array2, interruptible, pool};
+use crate::error::GearError;
 use crate::signal::{Double, Precision, Single, analytic, cwt as wavelet, indicators as ind, spectrum, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -282,4 +283,20 @@ pub fn cwt<'py>(
     let kernel = Cwt { x: x.as_array().to_vec(), fs, freqs: freqs.as_array().to_vec(), wavelet, norm, hop, memory_limit };
     let shape = (kernel.freqs.len(), kernel.x.len().div_ceil(hop.max(1)));
     in_precision(py, &pool(n_threads)?, shape, single, &kernel)
+}
+
+/// Checks a sampling frequency and the mesh and shaft frequencies of a signal function.
+#[pyfunction]
+#[pyo3(signature = (fs, mesh_frequency=None, rotation_frequency=None))]
+pub fn check_frequencies(py: Python<'_>, fs: f64, mesh_frequency: Option<f64>, rotation_frequency: Option<f64>) -> PyResult<()> {
+    let run = || -> Result<(), GearError> {
+        crate::signal::check_fs(fs)?;
+        for (name, f) in [("mesh_frequency", mesh_frequency), ("rotation_frequency", rotation_frequency)] {
+            if let Some(f) = f {
+                crate::signal::check_frequency(name, f, fs)?;
+            }
+        }
+        Ok(())
+    };
+    run().map_err(|e| to_py(py, e))
 }

@@ -1,11 +1,14 @@
 //! Bindings of the stiffness kernels. Inputs are read from the attributes of the Python
-//! `Gear` and `Crack` dataclasses (`args`), which were checked when they were built
-//! (`checks`); the kernels check again and their errors map onto `gearsim.errors`.
+//! `Gear` and `Crack` dataclasses (`args`), which call `check_gear` and `check_crack` when
+//! they are built, so a bad value is refused where it is written with the kernel's own message
+//! (Python checks only the types; valid but implausible values come back as warnings that
+//! Python emits as `ValidityWarning`s at the caller's line); the kernels check again when they
+//! run, and their errors map onto `gearsim.errors`.
 use super::args::{PyCrack, PyGear};
 use super::errors::to_py;
 use super::runtime::{internal, rows};
 use crate::error::GearError;
-use crate::stiffness::fillet::FilletFoundation;
+use crate::stiffness::fillet::{self, FilletFoundation};
 use crate::stiffness::geometry::{GearGeometry, PairGeometry};
 use crate::stiffness::iso6336 as iso;
 use crate::stiffness::mesh::{self, PairModel};
@@ -154,4 +157,29 @@ pub fn iso6336<'py>(py: Python<'py>, pinion: PyGear, wheel: PyGear) -> PyResult<
     d.set_item("c_prime", r.c_prime)?;
     d.set_item("c_gamma_alpha", r.c_gamma_alpha)?;
     Ok(d)
+}
+
+/// Checks a gear's ranges and geometry (bore below the root, no pointed teeth); returns the
+/// warnings: likely unit slips and an extrapolated fillet-foundation fit.
+#[pyfunction]
+pub fn check_gear(py: Python<'_>, gear: PyGear) -> PyResult<Vec<String>> {
+    let run = || -> Result<Vec<String>, GearError> {
+        let spec = gear.checked_spec()?;
+        let mut warnings = spec.implausible();
+        let g = GearGeometry::new(spec)?;
+        warnings.extend(fillet::fit_warning(&g));
+        Ok(warnings)
+    };
+    run().map_err(|e| to_py(py, e))
+}
+
+/// Checks a crack's options and ranges; with the pair's gears, also that its tooth exists.
+#[pyfunction]
+#[pyo3(signature = (crack, pinion=None, wheel=None))]
+pub fn check_crack(py: Python<'_>, crack: PyCrack, pinion: Option<PyGear>, wheel: Option<PyGear>) -> PyResult<()> {
+    let teeth = match (&pinion, &wheel) {
+        (Some(p), Some(w)) => Some((p.spec().teeth, w.spec().teeth)),
+        _ => None,
+    };
+    crack.spec_on(teeth).and_then(|c| c.validate()).map_err(|e| to_py(py, e))
 }
