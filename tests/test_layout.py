@@ -92,8 +92,8 @@ def test_subpackages_mirror_the_rust_domains():
         assert (PACKAGE / domain / "__init__.py").is_file()
         assert (PACKAGE.parents[1] / "src" / domain).is_dir()
     for module in ("stiffness.geometry", "stiffness.crack", "stiffness.mesh", "stiffness.iso6336",
-                   "dynamics.system", "dynamics.curve", "dynamics.simulate", "dynamics.response", "dynamics.batch",
-                   "signal.spectrum", "signal.tsa", "signal.indicators", "signal.timefrequency", "signal.cwt",
+                   "dynamics.system", "dynamics.curve", "dynamics.simulation", "dynamics.response", "dynamics.batch",
+                   "signal.spectral", "signal.synchronous", "signal.condition", "signal.timefrequency", "signal.wavelet",
                    "signal.peaks", "signal.measurement", "sweep.cases", "sweep.backends", "sweep.store",
                    "paper.claims", "paper.figures", "paper.report"):
         assert f"gearsim.{module}" in MODULES, module
@@ -147,6 +147,22 @@ def test_the_layout_check_sees_a_cycle():
 def test_every_module_imports_on_its_own(module):
     out = subprocess.run([sys.executable, "-c", f"import {module}"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
+
+
+def test_no_submodule_is_hidden_by_a_function_of_its_name():
+    # gearsim.signal.spectrum must not be both a module and the function that hides it; the
+    # one exception is the issue's own: gearsim.sweep is the function, sweep/ its package
+    import importlib
+
+    hidden = []
+    for name in MODULES:
+        if name in ("gearsim", "gearsim.sweep", "gearsim.__main__"):  # __main__ runs the CLI
+            continue
+        parent, _, leaf = name.rpartition(".")
+        module = importlib.import_module(name)  # binds it on its parent unless a name hides it
+        if getattr(importlib.import_module(parent), leaf) is not module:
+            hidden.append(name)
+    assert not hidden, hidden
 
 
 def test_documented_module_names_keep_working():

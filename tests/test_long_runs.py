@@ -15,7 +15,7 @@ import pytest
 import gearsim
 from gearsim import _core
 from gearsim.dynamics import SIGNALS
-from gearsim.dynamics.simulate import _prepare
+from gearsim.dynamics.simulation import _prepare
 from gearsim.errors import MemoryLimitError, ParameterError, ParameterTypeError
 from gearsim.timefrequency import temporary_memory_limit
 
@@ -187,3 +187,14 @@ def test_config_outputs(tmp_path):
     assert main(["simulate", str(cfg), "--out", str(tmp_path / "r.npz")]) == 2
     cfg.write_text('[simulate]\nduration = 0.01\noutputs = ["y_p_jerk"]\n')
     assert main(["simulate", str(cfg), "--out", str(tmp_path / "r.npz")]) == 2
+
+
+def test_hasattr_tells_whether_a_record_holds_a_signal():
+    # the not-kept error is also an AttributeError: hasattr/getattr with a default work
+    r = gearsim.simulate(PAPER, duration=0.005, outputs="y_p_acc")
+    assert hasattr(r, "y_p_acc") and not hasattr(r, "x_p") and not hasattr(r, "mesh_force")
+    assert getattr(r, "dte", None) is None and not hasattr(r, "states")
+    with pytest.raises(gearsim.errors.SignalNotKeptError, match=r"outputs=\('y_p_acc',\)"):
+        r.x_p
+    full = gearsim.simulate(PAPER, duration=0.005)
+    assert hasattr(full, "x_p") and hasattr(full, "states")

@@ -76,7 +76,7 @@ def test_literal_hints_match_the_kernel(where, literals):
 
 def test_python_tables_come_from_the_kernel():
     assert crack_module.RootModel.__args__ == OPTIONS["root_model"] == crack_module.ROOT_MODELS
-    assert importlib.import_module("gearsim.signal.spectrum").WINDOWS == OPTIONS["window"]
+    assert importlib.import_module("gearsim.signal.spectral").WINDOWS == OPTIONS["window"]
     assert system_module._CHOICES == {k: OPTIONS[k] for k in system_module._CHOICES}
     assert gc._STIFFNESS["root_model"] == OPTIONS["root_model"]
     assert gc._SIMULATE["method"] == OPTIONS["method"] and gc._CRACK["gear"] == OPTIONS["gear"]

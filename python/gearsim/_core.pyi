@@ -152,7 +152,7 @@ class _OutputsLike(Protocol):
     @property
     def mesh(self) -> tuple[int, ...]: ...
 
-# One simulation, read by attribute (gearsim.dynamics.simulate._Job).
+# One simulation, read by attribute (gearsim.dynamics.simulation._Job).
 class _CaseLike(Protocol):
     @property
     def pinion(self) -> _GearLike: ...

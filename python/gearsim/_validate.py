@@ -108,13 +108,6 @@ def positive(name: str, value: object, unit: str) -> float:
     return v
 
 
-def in_open_interval(name: str, value: object, lo: float, hi: float, what: str) -> float:
-    v = real(name, value, what)
-    if not lo < v < hi:
-        raise ParameterError(f"{name} = {v} is out of range: {what}")
-    return v
-
-
 def integer(name: str, value: object, minimum: int) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if isinstance(value, numbers.Real) and float(value).is_integer():

@@ -47,9 +47,16 @@ class SolverError(GearsimError, RuntimeError):
         self.time = time
 
 
+class SignalNotKeptError(ParameterError, AttributeError):
+    """A signal of a :class:`~gearsim.Response` simulated with ``outputs=`` that was not kept.
+
+    Also an ``AttributeError``, so ``hasattr(r, "x_p")`` and ``getattr(r, "x_p", None)`` tell
+    whether a record holds a signal."""
+
+
 class MemoryLimitError(GearsimError, ValueError):
-    """A transform's output would exceed the memory limit; the message gives the size and how
-    to reduce it (a narrower band, a larger hop, fewer frequency bins)."""
+    """An output (a transform, a simulated record) would exceed the memory limit; the message
+    gives the size and how to reduce it."""
 
 
 class ConfigError(ParameterError):

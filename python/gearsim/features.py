@@ -15,9 +15,9 @@ import numpy as np
 from . import _validate as v
 from .dynamics.response import SIGNALS, Response
 from .errors import ParameterError, ParameterTypeError
-from .signal.indicators import Indicators, indicators
+from .signal.condition import Indicators, indicators
 from .signal.measurement import band_energies, measure, transfer_path
-from .signal.spectrum import spectrum
+from .signal.spectral import spectrum
 
 __all__ = ["Features", "band_energies", "transfer_path", "measure"]
 

@@ -27,9 +27,9 @@ if TYPE_CHECKING:
 
     from .dynamics.response import Response
     from .signal.peaks import MaxComponent
-    from .signal.spectrum import Spectrum
+    from .signal.spectral import Spectrum
     from .signal.timefrequency import TimeFrequency
-    from .signal.tsa import Decomposition
+    from .signal.synchronous import Decomposition
     from .stiffness.mesh import MeshStiffness, PairStiffness
     from .studies import Study
 
@@ -243,7 +243,7 @@ def plot_spectrum(
     >>> bool(np.array_equal(ax.lines[0].get_ydata(), 20 * np.log10(s.amplitude / s.amplitude.max())))
     True
     """
-    from .signal.spectrum import Spectrum, spectrum
+    from .signal.spectral import Spectrum, spectrum
 
     if isinstance(s, Spectrum):
         if fs is not None:

@@ -31,8 +31,8 @@ from .stiffness.crack import Crack
 from .dynamics.batch import simulate_many
 from .dynamics.response import SIGNALS, Response
 from .errors import ParameterError, ParameterTypeError
-from .signal.indicators import Indicators, indicators
-from .signal.spectrum import spectrum
+from .signal.condition import Indicators, indicators
+from .signal.spectral import spectrum
 from .dynamics.system import System
 
 if TYPE_CHECKING:

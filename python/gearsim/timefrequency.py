@@ -14,7 +14,7 @@ True
 from __future__ import annotations
 
 from ._memory import DEFAULT_MEMORY_LIMIT, get_memory_limit, set_memory_limit, temporary_memory_limit
-from .signal.cwt import cwt
+from .signal.wavelet import cwt
 from .signal.peaks import MaxComponent, max_component
 from .signal.timefrequency import TimeFrequency, istransform, spwvd, stransform
 

@@ -101,6 +101,10 @@ pub struct Plausible {
     /// Tangential load per face width (N/m): hardened steel spur gears carry up to about
     /// 2000 N/mm (2e6 N/m); 1e7 N/m is 5 times that (a torque in N mm, for example).
     pub line_load_max: f64,
+    /// Coefficient of sliding friction: lubricated gear teeth run at 0.02-0.1 and dry steel
+    /// on steel at about 0.15-0.3 (Xu, Kahraman et al. 2007); far above, the friction moments
+    /// can drive the model unstable.
+    pub friction_coefficient_max: f64,
 }
 
 /// The plausibility bounds of `DynamicsParams::implausible`.
@@ -108,6 +112,7 @@ pub const PLAUSIBLE: Plausible = Plausible {
     backlash_modules_max: 1.0,
     pitch_line_velocity_max: 200.0,
     line_load_max: 1e7,
+    friction_coefficient_max: 0.3,
 };
 
 impl DynamicsParams {
@@ -192,6 +197,14 @@ impl DynamicsParams {
                 general(line_load, 3),
                 general(p.line_load_max, 6),
                 general(self.motor_torque * 1e-3, 6)
+            ));
+        }
+        if self.friction_coefficient > p.friction_coefficient_max {
+            out.push(format!(
+                "friction_coefficient = {} is above {} (dry steel on steel; lubricated gear teeth run at 0.02-0.1): \
+                 the friction moments can make the response grow without bound",
+                real(self.friction_coefficient),
+                general(p.friction_coefficient_max, 6)
             ));
         }
         out

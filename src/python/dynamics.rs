@@ -39,7 +39,7 @@ struct PyOutputs {
     mesh: Vec<usize>,
 }
 
-/// One simulation as the Python layer prepared it (`_Job` in gearsim/dynamics/simulate.py),
+/// One simulation as the Python layer prepared it (`_Job` in gearsim/dynamics/simulation.py),
 /// read by attribute: `sampling` is what the kernel integrates and samples, `count` and
 /// `decimation` the record the caller keeps from it.
 #[derive(FromPyObject)]

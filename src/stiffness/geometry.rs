@@ -90,7 +90,13 @@ impl GearSpec {
         finite_pos("dedendum_coefficient", self.dedendum_coefficient, "dimensionless")?;
         let pa = self.pressure_angle;
         if !(pa.is_finite() && pa > 0.0 && pa < PI / 4.0) {
-            return Err(GearError::parameter("pressure_angle", pa, "0 < pressure_angle < pi/4 rad (45 deg)"));
+            // 14.5, 20 or 25 given in degrees is the usual slip: say so
+            let expected = if pa >= 1.0 && pa < 45.0 {
+                format!("0 < pressure_angle < pi/4 rad (45 deg); in degrees? pass {} rad", general(pa.to_radians(), 6))
+            } else {
+                "0 < pressure_angle < pi/4 rad (45 deg)".to_string()
+            };
+            return Err(GearError::parameter("pressure_angle", pa, expected));
         }
         let nu = self.poisson_ratio;
         if !(nu.is_finite() && nu > 0.0 && nu < 0.5) {

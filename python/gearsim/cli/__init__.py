@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from pathlib import Path
 
 
@@ -47,7 +48,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def _simulate(args: argparse.Namespace) -> None:
     from ..config import load_config
-    from ..dynamics.simulate import simulate
+    from ..dynamics.simulation import simulate
     from ..errors import ConfigError, MemoryLimitError, ParameterError, ParameterTypeError
 
     cfg = load_config(args.config)
@@ -76,8 +77,19 @@ def _stiffness(args: argparse.Namespace) -> None:
     print(f"{out}: {k.total.size} points, min/mean/max {k.min:.4e}/{k.mean:.4e}/{k.max:.4e} N/m")
 
 
+def _one_line_warning(message: Warning | str, category: type[Warning], *_: object, **__: object) -> None:
+    print(f"gearsim: {category.__name__}: {message}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    with warnings.catch_warnings():
+        # one line per warning about the user's values: the code location would be gearsim's
+        warnings.showwarning = _one_line_warning
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from ..errors import ConfigError, GearsimError
 
     try:

@@ -7,7 +7,7 @@ from __future__ import annotations
 from .batch import simulate_many
 from .curve import PairStiffnessCurve
 from .response import COORDINATES, SIGNALS, Response, load
-from .simulate import simulate
+from .simulation import simulate
 from .system import System
 
 __all__ = ["System", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "load", "COORDINATES", "SIGNALS"]

@@ -9,7 +9,7 @@ from typing import Any
 from .. import _core
 from .. import _validate as v
 from .response import Response
-from .simulate import _prepare, simulate
+from .simulation import _prepare, simulate
 from ..errors import GearsimError, ParameterError, ParameterTypeError, SolverError
 
 __all__ = ["simulate_many"]

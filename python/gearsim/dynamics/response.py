@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -10,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import _validate as v
-from ..errors import FileFormatError, ParameterError, ParameterTypeError
+from ..errors import FileFormatError, ParameterError, ParameterTypeError, SignalNotKeptError, ValidityWarning
 from ..stiffness.crack import Crack
 from ..stiffness.mesh import MeshStiffness
 from .system import System
@@ -26,7 +27,6 @@ COORDINATES = ("theta_m", "theta_p", "theta_g", "theta_l", "x_p", "y_p", "x_g", 
 #: and the mesh quantities.
 SIGNALS = (COORDINATES + tuple(f"{c}_{k}" for c in COORDINATES for k in ("vel", "acc"))
            + ("mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection", "dte"))
-_UNITS = {"theta": "rad", "x": "m", "y": "m"}
 #: The record's columns: the states (coordinates, then rates), the accelerations, the mesh
 #: quantities; ``outputs=`` keeps a subset, in this order.
 _STATES = COORDINATES + tuple(f"{c}_vel" for c in COORDINATES)
@@ -144,14 +144,14 @@ class Response:
     output: str = "points"
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
-    def _not_kept(self, name: str) -> ParameterError:
-        kept = ", ".join(repr(n) for n in self.outputs or ())
+    def _not_kept(self, name: str) -> SignalNotKeptError:
+        kept = tuple(self.outputs or ())
         if name in ("states", "accelerations"):
             what = "every coordinate and rate" if name == "states" else "every acceleration"
-            return ParameterError(f"{name} ({what}) was not kept whole: this record was simulated with "
-                                  f"outputs=({kept}); read its signals by name, or simulate with outputs=None")
-        return ParameterError(f"{name} was not kept: this record was simulated with outputs=({kept}); "
-                              f"simulate with outputs=None (every signal) or add {name!r}")
+            return SignalNotKeptError(f"{name} ({what}) was not kept whole: this record was simulated with "
+                                      f"outputs={kept!r}; read its signals by name, or simulate with outputs=None")
+        return SignalNotKeptError(f"{name} was not kept: this record was simulated with outputs={kept!r}; "
+                                  f"simulate with outputs=None (every signal) or add {name!r}")
 
     def _array(self, name: str) -> np.ndarray:
         a = self.arrays.get(name)
@@ -196,6 +196,8 @@ class Response:
             matrix, names = "states", _STATES
         elif name in _ACCELERATIONS:
             matrix, names = "accelerations", _ACCELERATIONS
+        elif name in ARRAYS or name == "dte":  # a property whose array was not kept lands here
+            raise self._not_kept(name)
         else:
             raise AttributeError(f"Response has no attribute {name!r}")
         kept = names if self.outputs is None else tuple(n for n in names if n in self.outputs)
@@ -294,6 +296,13 @@ def load(path: str | Path) -> Response | MeshStiffness:
     from .._npz import read_npz
 
     rec = read_npz(path)
+    with warnings.catch_warnings():
+        # the file's gears and system were warned about when they were built
+        warnings.simplefilter("ignore", ValidityWarning)
+        return _from_record(rec)
+
+
+def _from_record(rec: Any) -> Response | MeshStiffness:
     kind = rec.kind
     if kind is None:  # written before the kind marker: tell the two layouts by their content
         kind = "response" if "system" in rec.meta else "mesh_stiffness" if "pair" in rec.meta else None

@@ -124,6 +124,9 @@ class System:
     - ``motor_torque`` that loads the teeth with more than 1e7 N/m of face width (5 times
       what hardened steel carries: a torque in N mm).
 
+    - ``friction_coefficient`` above 0.3 (dry steel on steel; lubricated teeth run at
+      0.02-0.1): the friction moments can make the response grow without bound.
+
     The bounds live in the kernel (``src/dynamics/params.rs``, ``PLAUSIBLE``).
 
     Examples

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..signal.spectrum import Spectrum
+from ..signal.spectral import Spectrum
 from ..studies import FIG4_Q2 as _FIG4_Q2
 
 __all__ = ["Claim", "FIG4_Q2", "DETECTION_Q2", "FRICTION", "LINE_OVER_FLOOR", "MATERIAL", "PERIOD_TOLERANCE",

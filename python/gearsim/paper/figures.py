@@ -22,7 +22,7 @@ from ..plot import (
     plot_waterfall,
 )
 from ..signal.peaks import max_component, shock_times
-from ..signal.spectrum import Spectrum, spectrum
+from ..signal.spectral import Spectrum, spectrum
 from .claims import (DETECTION_Q2, FIG4_Q2, FRICTION, LINE_OVER_FLOOR, MATERIAL, PERIOD_TOLERANCE, Claim, _increasing,
                      _on_lines, _Run, harmonic_share, spectral_floor)
 
@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from ..dynamics.response import Response
     from ..dynamics.system import System
     from ..signal.timefrequency import TimeFrequency
-    from ..signal.tsa import Decomposition
+    from ..signal.synchronous import Decomposition
     from ..stiffness.geometry import GearPair
     from ..stiffness.iso6336 import Iso6336Stiffness
     from ..stiffness.mesh import MeshStiffness

@@ -32,9 +32,9 @@ import numpy as np
 
 from .. import studies
 from ..dynamics.system import System
-from ..signal.cwt import cwt
+from ..signal.wavelet import cwt
 from ..signal.timefrequency import spwvd, stransform
-from ..signal.tsa import residual
+from ..signal.synchronous import residual
 from ..stiffness.crack import Crack
 from ..stiffness.geometry import GearPair
 from ..stiffness.iso6336 import iso6336_stiffness

@@ -12,13 +12,13 @@ kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). See
 
 from __future__ import annotations
 
-from .cwt import cwt
-from .indicators import Indicators, indicators
+from .wavelet import cwt
+from .condition import Indicators, indicators
 from .measurement import band_energies, measure, transfer_path
 from .peaks import MaxComponent, max_component, peak_times, shock_times
-from .spectrum import Spectrum, analytic_signal, spectrum
+from .spectral import Spectrum, analytic_signal, spectrum
 from .timefrequency import TimeFrequency, istransform, spwvd, stransform
-from .tsa import Decomposition, TimeSynchronousAverage, residual, tsa
+from .synchronous import Decomposition, TimeSynchronousAverage, residual, tsa
 
 __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", "tsa", "Decomposition", "residual",
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",

@@ -151,6 +151,11 @@ class MeshStiffness:
     root_model: str
     points_per_mesh: int
 
+    def __repr__(self) -> str:
+        # a summary: the arrays hold thousands of points
+        return (f"MeshStiffness({self.angle.size} points over {self.mesh_periods:g} mesh periods, min {self.min:.4g}, "
+                f"mean {self.mean:.4g}, max {self.max:.4g} N/m, crack={self.crack!r}, root_model={self.root_model!r})")
+
     @property
     def mean(self) -> float:
         """Mean mesh stiffness over the record (N/m)."""

@@ -10,7 +10,7 @@ from typing import Any
 
 
 from ..dynamics.batch import _run
-from ..dynamics.simulate import _prepare
+from ..dynamics.simulation import _prepare
 from ..features import Features, measure
 
 from .cases import _Case

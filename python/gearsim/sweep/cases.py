@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..stiffness.crack import Crack
-from ..dynamics.simulate import _prepare, simulate
+from ..dynamics.simulation import _prepare, simulate
 from ..errors import ParameterError, ParameterTypeError
 from ..features import Features
 from ..dynamics.system import System

@@ -12,7 +12,7 @@ from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError
 from ._args import _frequencies, _one_revolution, _signal
-from .spectrum import Spectrum, spectrum
+from .spectral import Spectrum, spectrum
 
 if TYPE_CHECKING:
     import matplotlib.figure

@@ -70,7 +70,13 @@ def simulate(
         compare). ``"measured"``: what an anti-aliased data-acquisition system records:
         integrated and sampled at 5 fs, low-pass filtered by a linear-phase FIR (Kaiser
         window, 251 taps, flat to 0.4 fs, -80 dB from 0.5 fs) and decimated by 5, so the
-        ~13 kHz mesh mode and the mesh harmonics above fs/2 do not alias into the record.
+        ~13 kHz mesh mode and the mesh harmonics between fs/2 and 2.5 fs do not alias into
+        the record. Harmonics above 2.5 fs still fold in through the 5 fs samples: the
+        accelerations and mesh force jump where a tooth pair enters or leaves contact, so
+        their harmonics decay only as 1/n and the folded ones are not small (for the paper
+        pair at 20 kHz the 1000 Hz line of ``y_p_acc`` reads 16.6 m/s^2, against 2.2-2.3 from
+        point samples at 1-2 MHz; see docs/integrator.md §8). The displacements and the DTE,
+        which are continuous, are not affected that way.
         The filter needs 1.25 ms of solution before the first sample; a record that starts
         earlier holds the first sample's value there.
     transient : float
@@ -167,7 +173,7 @@ class _Job:
 
     def finish(self, out: dict[str, Any]) -> Response:
         if self.output == "measured":
-            out = _decimate(out, self.first, self.count, self.fs, self.sampling.first)
+            out = _decimate(out, self.first, self.count, self.fs, self.sampling.first, self.decimation)
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
         return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
                         outputs=None if self.outputs is None else self.outputs.names, output=self.output,
@@ -261,10 +267,9 @@ def antialias_filter(oversampling: int = OVERSAMPLING, taps: int = 251) -> np.nd
     return h / h.sum()
 
 
-def _decimate(out: dict[str, Any], first: int, count: int, fs: float, start: int) -> dict[str, Any]:
-    """Low-pass filters the record integrated at OVERSAMPLING * fs from sample ``start`` and
-    keeps every OVERSAMPLING-th sample: the ``count`` samples from ``first`` at ``fs``."""
-    q = OVERSAMPLING
+def _decimate(out: dict[str, Any], first: int, count: int, fs: float, start: int, q: int) -> dict[str, Any]:
+    """Low-pass filters the record integrated at q fs from sample ``start`` and keeps every
+    q-th sample: the ``count`` samples from ``first`` at ``fs``."""
     taps = antialias_filter(q)
     half = (len(taps) - 1) // 2
     lo = q * first - half
