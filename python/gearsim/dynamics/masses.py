@@ -23,14 +23,11 @@ below the paper's.
 from __future__ import annotations
 
 import math
-import os
-import sys
-import warnings
 from functools import cache
 from typing import Any
 
 from .. import _validate as v
-from ..errors import ParameterTypeError, ValidityWarning
+from ..errors import ParameterTypeError
 from ..stiffness.geometry import Gear, GearPair
 
 __all__ = ["STEEL_DENSITY", "PLAUSIBLE_DENSITY", "PAPER_MASSES", "MASS_FIELDS", "check_density", "gear_body", "resolve_masses"]
@@ -44,26 +41,11 @@ PLAUSIBLE_DENSITY = (800.0, 23000.0)
 PAPER_MASSES = {"pinion_mass": 0.3083, "wheel_mass": 0.4439, "pinion_inertia": 0.963e-4, "wheel_inertia": 1.998e-4}
 #: The fields :func:`resolve_masses` fills in, in this order.
 MASS_FIELDS = tuple(PAPER_MASSES)
-_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 @cache
 def _paper_pair() -> GearPair:
     return GearPair.paper()
-
-
-def _caller_stacklevel() -> int:
-    # The first frame outside gearsim and outside the code dataclasses generate ("<string>")
-    # or run (dataclasses.replace): the user's line, which a warning should point at.
-    frame = sys._getframe(1)
-    level = 1
-    while frame is not None:
-        name = frame.f_code.co_filename
-        if not (name.startswith(_PACKAGE) or name == "<string>" or name.endswith("dataclasses.py")):
-            return level
-        frame = frame.f_back  # type: ignore[assignment]
-        level += 1
-    return level  # pragma: no cover - there is always a caller
 
 
 def check_density(density: object) -> float:
@@ -80,8 +62,8 @@ def check_density(density: object) -> float:
     lo, hi = PLAUSIBLE_DENSITY
     if not lo <= rho <= hi:
         hint = f"; a density in g/cm^3? {rho:g} g/cm^3 = {rho * 1e3:g} kg/m^3" if rho < lo else ""
-        warnings.warn(f"density = {rho:g} kg/m^3 is implausible for a gear: expected {lo:g} to {hi:g} kg/m^3 "
-                      f"(steel 7850){hint}", ValidityWarning, stacklevel=_caller_stacklevel())
+        v.warn_validity([f"density = {rho:g} kg/m^3 is implausible for a gear: expected {lo:g} to {hi:g} kg/m^3 "
+                         f"(steel 7850){hint}"])
     return rho
 
 
