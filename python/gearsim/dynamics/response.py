@@ -236,8 +236,8 @@ class Response:
         from .._npz import save_npz
 
         content = self.to_dict()
-        content["duration"] = len(self.t) / self.fs
-        content["transient"] = float(self.t[0]) if len(self.t) else 0.0
+        run = self.rerun_arguments()
+        content["duration"], content["transient"] = run["duration"], run["transient"]
         return save_npz(path, content, kind="response")
 
     def rerun_arguments(self) -> dict[str, Any]:
