@@ -154,8 +154,8 @@ def test_a_sweep_can_vary_the_density(tmp_path):
     ("pinion = 3\n[grid]\nduration = 0.05\n", "pinion must be a table ([pinion])"),
     (GEARS.replace("module = 3e-3\nface_width = 0.025\nbore_radius = 0.02", "module = 2e-3\nface_width = 0.025\n"
                    "bore_radius = 0.015") + "[grid]\nduration = 0.05\n", "[pinion/wheel] wheel.module = 0.002"),
-    (GEARS + "[system]\ndensity = 0.0\n[grid]\nduration = 0.05\n", "system: density = 0.0 is out of range"),
-    (GEARS + "[system]\npair = 1\n[grid]\nduration = 0.05\n", "system.pair: give the gears as [pinion] and [wheel]"),
+    (GEARS + "[system]\ndensity = 0.0\n[grid]\nduration = 0.05\n", "[system] density = 0.0 is out of range"),
+    (GEARS + "[system]\npair = 1\n[grid]\nduration = 0.05\n", "[system] pair: give the gears as [pinion] and [wheel]"),
 ])
 def test_bad_sweep_gears_one_line_naming_file_and_key_exit_2(tmp_path, capsys, text, message):
     cfg = tmp_path / "bad.toml"

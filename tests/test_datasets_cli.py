@@ -92,8 +92,8 @@ def test_sweep_command_runs_and_resumes(tmp_path, capsys):
 
 @pytest.mark.parametrize("text, message", [
     ("[grid]\nfrictoin = [0.1]\n", "grid: case 0 (frictoin=0.1): 'frictoin' is not a sweep parameter"),
-    ("[system]\nmotor_torqe = 1.0\n[grid]\nduration = 0.03\n", "system.motor_torqe: not a System field"),
-    ("[system]\nmotor_torque = -1.0\n[grid]\nduration = 0.03\n", "system: motor_torque = -1.0 is out of range"),
+    ("[system]\nmotor_torqe = 1.0\n[grid]\nduration = 0.03\n", "unknown key [system] motor_torqe; valid keys: "),
+    ("[system]\nmotor_torque = -1.0\n[grid]\nduration = 0.03\n", "[system] motor_torque = -1.0 is out of range"),
     ("[grid]\nduration = 0.03\n[sweep]\nbatch = 3\n", "sweep.batch: unknown key"),
     ("[grid]\nduration = 0.03\n[features]\nbandz = []\n", "features.bandz: not a Features field"),
     ("[grid]\nduration = 0.03\n[output]\nx = 1\n", "output: unknown table"),
@@ -122,3 +122,42 @@ def test_a_fixed_condition_and_a_bad_range():
     assert np.all(d.motor_torque.values == 20.0) and np.all(d.crack_depth.values == 1e-3)
     with pytest.raises(gearsim.errors.ParameterTypeError, match="motor_torque must be a number or a"):
         gearsim.datasets.crack_severity(4, motor_torque="x")
+
+
+@pytest.mark.parametrize("value, message", [
+    ("inf", "[system] pinion_rpm = inf is out of range: a finite number > 0 (rev/min)"),
+    ("-1", "[system] pinion_rpm = -1.0 is out of range: a finite number > 0 (rev/min)"),
+    ('"x"', "[system] pinion_rpm must be a number, got 'x'"),
+    ("3000\npinion_speed = 100.0", "[system] pinion_rpm = 3000.0 and pinion_speed = 100.0 are both given"),
+])
+def test_one_system_reader_for_simulate_and_sweep(tmp_path, capsys, value, message):
+    # `gearsim simulate` and `gearsim sweep` read [system] with the same reader: the same
+    # message, naming pinion_rpm as written (not the pinion_speed it is converted to)
+    messages = []
+    for command, rest in (("simulate", "[simulate]\nduration = 0.01\n"), ("sweep", "[grid]\nduration = 0.01\n")):
+        cfg = tmp_path / f"{command}.toml"
+        cfg.write_text(f"[system]\npinion_rpm = {value}\n{rest}")
+        out = "--out" if command == "simulate" else "--store"
+        assert main([command, str(cfg), out, str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"{cfg}: " in err, err
+        messages.append(err.split(f"{cfg}: ", 1)[1])
+        assert "pinion_speed = inf" not in err and not (tmp_path / "out").exists()
+    assert messages[0] == messages[1] and messages[0].startswith(message), messages
+
+
+def test_a_failing_sweep_does_not_read_its_config_again(tmp_path, capsys, monkeypatch):
+    # the "grid"/"cases" in front of a sweep's error comes from the parsed config
+    import tomllib
+
+    parsed = []
+    loads = tomllib.loads
+    monkeypatch.setattr(tomllib, "loads", lambda text: parsed.append(text) or loads(text))
+    for text, where in (("[grid]\nfrictoin = [0.1]\n", "grid: "), ("[[cases]]\nfrictoin = 0.1\n", "cases: ")):
+        cfg = tmp_path / "bad.toml"
+        cfg.write_text(text)
+        parsed.clear()
+        assert main(["sweep", str(cfg), "--store", str(tmp_path / "s")]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"gearsim sweep: {cfg}: {where}case 0 (frictoin=0.1): 'frictoin'"), err
+        assert len(parsed) == 1

@@ -1,6 +1,7 @@
 """gearsim.sweep: local, map-like and Dask runs agree exactly; the store resumes; bad grids."""
 
 import json
+import math
 import os
 import shutil
 import sys
@@ -328,3 +329,62 @@ def test_review_regressions(tmp_path):
     with pytest.raises(gearsim.errors.ParameterError, match="is not a gearsim sweep store"):
         gearsim.open_sweep(tmp_path / "typo")
     assert not (tmp_path / "typo").exists()
+
+
+def test_each_case_is_prepared_once_in_the_caller(monkeypatch):
+    # the kernel checks of a case run once, when the sweep resolves it, not again in the worker
+    from gearsim import _core
+
+    calls = {"check_case": 0, "check_system": 0}
+    for name in calls:
+        original = getattr(_core, name)
+
+        def counted(*args, _name=name, _original=original):
+            calls[_name] += 1
+            return _original(*args)
+
+        monkeypatch.setattr(_core, name, counted)
+    grid = {"motor_torque": [10.0, 20.0], "crack_depth": [0.0, 1.0e-3], "duration": 0.03}
+    ds = gearsim.sweep(BASE, grid, features=gearsim.Features(indicators=("rms",)), batch_size=2, progress=False)
+    assert ds.sizes["case"] == 4
+    # check_case once per case; check_system once per case with a crack (in _prepare), and once
+    # more per case for the System the case builds (its own construction check)
+    assert calls["check_case"] == 4
+    assert calls["check_system"] == 2 + 4
+
+
+def test_the_callers_memory_limit_holds_on_spawned_workers():
+    # the job a worker runs is prepared, and pickled, with the caller's memory limit: a worker
+    # whose own limit is tiny (1 byte) still runs the case, and the result is the local one
+    import multiprocessing
+    import pickle
+    from concurrent.futures import ProcessPoolExecutor
+
+    from gearsim.sweep.cases import _resolve
+    from gearsim.timefrequency import get_memory_limit, temporary_memory_limit
+
+    f = gearsim.Features(indicators=("rms",))
+    with temporary_memory_limit(3.0e9):
+        case = _resolve(BASE, 0, {"duration": 0.03}, f, False)
+    assert case.job.memory_limit == 3.0e9 != get_memory_limit()
+    assert pickle.loads(pickle.dumps(case)).job.memory_limit == 3.0e9
+    grid = {"motor_torque": [10.0, 20.0], "duration": 0.03}
+    local = gearsim.sweep(BASE, grid, features=f, progress=False)
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(1, mp_context=ctx, initializer=gearsim.timefrequency.set_memory_limit,
+                             initargs=(1.0,)) as ex:
+        xr.testing.assert_identical(gearsim.sweep(BASE, grid, features=f, map=ex.map, progress=False), local)
+
+
+def test_a_sweep_case_converts_pinion_rpm_as_system_paper_does():
+    f = gearsim.Features(indicators=("rms",))
+    from gearsim.sweep.cases import _resolve
+
+    case = _resolve(BASE, 0, {"pinion_rpm": 3000.0, "duration": 0.03}, f, False)
+    assert case.simulate["system"].pinion_speed == gearsim.System.paper(pinion_rpm=3000.0).pinion_speed
+    for bad, message in ((math.inf, r"pinion_rpm = inf is out of range: a finite number > 0 \(rev/min\)"),
+                         (-1.0, r"pinion_rpm = -1.0 is out of range")):
+        with pytest.raises(ParameterError, match=r"^case 0 \(pinion_rpm=.*\): " + message):
+            gearsim.sweep(BASE, {"pinion_rpm": bad, "duration": 0.03}, features=f)
+    with pytest.raises(ParameterError, match="pinion_rpm = 3000.0 and pinion_speed = 100.0 are both given"):
+        gearsim.sweep(BASE, {"pinion_rpm": 3000.0, "pinion_speed": 100.0, "duration": 0.03}, features=f)

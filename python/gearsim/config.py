@@ -78,7 +78,7 @@ from .errors import ConfigError, GearsimError
 from .stiffness.geometry import Gear, GearPair
 from .dynamics.system import System
 
-__all__ = ["RunConfig", "load_config", "read_pair", "read_toml"]
+__all__ = ["RunConfig", "load_config", "read_pair", "read_system", "read_toml"]
 
 _SIMULATE = {"duration": float, "fs": float, "transient": float, "rtol": float, "atol": float,
              "output": ("points", "measured"), "method": OPTIONS["method"], "max_steps": int,
@@ -219,6 +219,43 @@ def read_pair(tables: dict[str, Any], source: str = "") -> GearPair:
     return _build(source, "pinion/wheel", GearPair, gears)
 
 
+def read_system(tables: dict[str, Any], pair: GearPair, source: str = "") -> System:
+    """The :class:`~gearsim.System` of a configuration's ``[system]`` table on ``pair``: the one
+    reader of ``gearsim simulate``, ``gearsim stiffness`` and ``gearsim sweep``, so that a bad
+    value gets the same message under every command. ``pinion_rpm`` goes to
+    :meth:`System.paper`, which owns its conversion.
+
+    Parameters
+    ----------
+    tables : dict
+        The parsed TOML file (other tables are ignored).
+    pair : GearPair
+        The gears, from :func:`read_pair`.
+    source : str
+        The file, put in front of error messages (none when empty).
+
+    Raises
+    ------
+    gearsim.errors.ConfigError
+        Unknown key, wrong type, or a value out of range, named as written in the file.
+
+    Examples
+    --------
+    >>> from gearsim.config import read_pair, read_system
+    >>> tables = {"system": {"pinion_rpm": 3000, "motor_torque": 10.0}}
+    >>> read_system(tables, read_pair(tables)).mesh_frequency
+    1250.0
+    >>> read_system({"system": {"pinion_rpm": float("inf")}}, read_pair({}), "run.toml")
+    Traceback (most recent call last):
+    ...
+    gearsim.errors.ConfigError: run.toml: [system] pinion_rpm = inf is out of range: a finite number > 0 (rev/min)
+    """
+    table = tables.get("system", {})
+    if isinstance(table, dict) and "pair" in table:
+        raise ConfigError(f"{_at(source)}[system] pair: give the gears as [pinion] and [wheel] tables")
+    return _build(source, "system", System.paper, {"pair": pair, **_section(source, "system", table)})
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
     """The tables of a TOML file; :class:`~gearsim.errors.ConfigError` (without the file name,
     which callers put in front) when it is missing, unreadable or not TOML.
@@ -284,15 +321,7 @@ def load_config(path: str | Path) -> RunConfig:
             raise ConfigError(f"{where}: unknown section [{name}]; valid sections: {', '.join(_SECTIONS)}")
     pair = read_pair(data, where)
     sec = {name: _section(where, name, data.get(name, {})) for name in _SECTIONS}
-    sysvals = sec["system"]
-    if "pinion_rpm" in sysvals:
-        if "pinion_speed" in sysvals:
-            raise ConfigError(f"{where}: [system] give pinion_speed (rad/s) or pinion_rpm, not both")
-        rpm = sysvals.pop("pinion_rpm")
-        if not rpm > 0:
-            raise ConfigError(f"{where}: [system] pinion_rpm = {rpm} is out of range: > 0 rev/min")
-        sysvals["pinion_speed"] = rpm * 2.0 * math.pi / 60.0
-    system = _build(where, "system", System, {"pair": pair, **sysvals})
+    system = read_system(data, pair, where)
     crack = None
     if "crack" in data:
         c = sec["crack"]

@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -84,9 +83,8 @@ def load_config(path: Path) -> dict[str, Any]:
     ({'crack_depth': [0.0, 0.001], 'duration': 0.05}, 4)
     """
     from ..features import Features
-    from ..dynamics.system import System
 
-    from ..config import read_pair, read_toml
+    from ..config import read_pair, read_system, read_toml
 
     config = read_toml(path)
     for key in config:
@@ -94,17 +92,8 @@ def load_config(path: Path) -> dict[str, Any]:
             raise ConfigError(f"{key}: unknown table; valid: {', '.join(_TABLES)}")
     if ("grid" in config) == ("cases" in config):
         raise ConfigError("grid: give exactly one of [grid] and [[cases]]")
-    pair = read_pair(config)  # the gear reader of gearsim.config; the caller names the file
-    system = dict(_table(config, "system"))
-    if "pair" in system:
-        raise ConfigError("system.pair: give the gears as [pinion] and [wheel] tables")
-    try:
-        base = System.paper(pair=pair, **system)
-    except (GearsimError, ValueError) as e:  # before TypeError: ParameterTypeError is both
-        raise ConfigError(f"system: {e}") from None
-    except TypeError as e:
-        bad = str(e).rsplit(" ", 1)[-1].strip("'")
-        raise ConfigError(f"system.{bad}: not a System field") from None
+    # the readers of gearsim.config (those of `gearsim simulate`); the caller names the file
+    base = read_system(config, read_pair(config))
     if "grid" in config:
         cases: Any = _table(config, "grid")
     else:
@@ -176,8 +165,8 @@ def main_sweep(args: argparse.Namespace) -> int:
     except ImportError as e:
         return fail(str(e))
     except (GearsimError, TypeError, ValueError) as e:
-        where = "grid" if "grid" in tomllib.loads(Path(args.config).read_text()) else "cases"
-        return fail(f"{where}: {e}")
+        # load_config gave either a grid (a dict) or cases (a list): no need to read the file again
+        return fail(f"{'grid' if isinstance(kwargs['grid_or_cases'], dict) else 'cases'}: {e}")
     finally:
         if client is not None:
             client.close()

@@ -27,6 +27,18 @@ _CHOICES = {name: v.OPTIONS[name] for name in
             ("mesh_damping", "friction_split", "deadzone_on", "radius", "load", "tvms", "root_model")}
 
 
+def _with_pinion_rpm(pinion_rpm: Any, changes: dict[str, Any]) -> dict[str, Any]:
+    """``changes`` with ``pinion_rpm`` (rev/min) turned into ``pinion_speed`` (rad/s): the one
+    place the rule lives, for :meth:`System.paper`, the TOML readers and the sweep cases, so
+    that a bad value is reported the same way, under the name the user wrote."""
+    if pinion_rpm is None:
+        return changes
+    if "pinion_speed" in changes:
+        raise ParameterError(f"pinion_rpm = {pinion_rpm!r} and pinion_speed = {changes['pinion_speed']!r} "
+                             f"are both given: give one (rev/min or rad/s)")
+    return {**changes, "pinion_speed": v.positive("pinion_rpm", pinion_rpm, "rev/min") * 2.0 * math.pi / 60.0}
+
+
 @dataclass(frozen=True)
 class System:
     """Every parameter of the 8-DOF model (motor; pinion x, y, theta; wheel x, y, theta; load).
@@ -226,12 +238,7 @@ class System:
         >>> round(gearsim.System.paper(pinion_speed=100.0).pinion_rpm, 3)
         954.93
         """
-        if pinion_rpm is not None:
-            if "pinion_speed" in changes:
-                raise ParameterError(f"pinion_rpm = {pinion_rpm!r} and pinion_speed = {changes['pinion_speed']!r} "
-                                     f"are both given: give one (rev/min or rad/s)")
-            changes["pinion_speed"] = v.positive("pinion_rpm", pinion_rpm, "rev/min") * 2.0 * math.pi / 60.0
-        return cls(**changes)
+        return cls(**_with_pinion_rpm(pinion_rpm, changes))
 
     def replace(self, **changes: Any) -> System:
         """A copy with some fields changed (``dataclasses.replace``).

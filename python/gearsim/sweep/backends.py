@@ -10,7 +10,6 @@ from typing import Any
 
 
 from ..dynamics.batch import _run
-from ..dynamics.simulate import _prepare
 from ..features import Features, measure
 
 from .cases import _Case
@@ -29,10 +28,9 @@ def _run_batch(job: _BatchJob) -> list[dict[str, Any]]:
     """Simulate a batch (one Rust call) and reduce each case to its features; a failed case
     gives a record with its error instead. Module-level so that Dask and multiprocessing
     can pickle it."""
-    prepared, records = [], []
-    for c in job.cases:
-        prepared.append(_prepare(**c.simulate))
-    responses = _run(prepared, job.n_threads)
+    records = []
+    # The jobs were prepared (and checked) by the caller, under its memory limit: not again here.
+    responses = _run([c.job for c in job.cases], job.n_threads)
     for c, r in zip(job.cases, responses):
         rec: dict[str, Any] = {"key": c.key, "parameters": c.parameters, "error": None, "signal": None, "time": None}
         try:

@@ -19,7 +19,7 @@ from ..stiffness.crack import Crack
 from ..dynamics.simulate import _prepare, simulate
 from ..errors import ParameterError, ParameterTypeError
 from ..features import Features
-from ..dynamics.system import System
+from ..dynamics.system import System, _with_pinion_rpm
 
 __all__ = ["PARAMETERS"]
 
@@ -43,6 +43,10 @@ class _Case:
     simulate: dict[str, Any]
     measure: dict[str, Any]
     key: str
+    #: The validated simulation (a picklable ``_Job``), prepared once here in the caller's
+    #: process: the workers run it as it is, so the kernel checks run once per case and the
+    #: caller's memory limit (read when the job is prepared) holds on any worker.
+    job: Any = None
 
     def value(self, name: str) -> Any:
         """The value ``name`` has in this case, given or default."""
@@ -97,11 +101,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     unknown = [k for k in params if k not in PARAMETERS]
     if unknown:
         raise ParameterError(f"{unknown[0]!r} is not a sweep parameter; valid: {', '.join(PARAMETERS)}")
-    changes = {k: x for k, x in params.items() if k in _SYSTEM}
-    if "pinion_rpm" in params:
-        if "pinion_speed" in params:
-            raise ParameterError("pinion_rpm and pinion_speed are both given: give one")
-        changes["pinion_speed"] = v.positive("pinion_rpm", params["pinion_rpm"], "rev/min") * math.pi / 30
+    changes = _with_pinion_rpm(params.get("pinion_rpm"), {k: x for k, x in params.items() if k in _SYSTEM})
     system = base.replace(**changes) if changes else base  # one validation per case
     crack = None
     depth = params.get("crack_depth", 0.0)
@@ -141,7 +141,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     key = hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()
     if meas["noise_seed"] is None:  # reproducible noise without a seed: one from the case itself
         meas["noise_seed"] = int(key[:15], 16)
-    return _Case(index, params, sim_args, meas, key)
+    return _Case(index, params, sim_args, meas, key, job)
 
 
 def _cost(case: _Case) -> float:
