@@ -227,7 +227,7 @@ class Response:
         out.update(self.arrays)
         out["outputs"] = None if self.outputs is None else list(self.outputs)
         out["system"] = self.system.to_dict()
-        out["crack"] = None if self.crack is None else _crack_dict(self.crack)
+        out["crack"] = None if self.crack is None else self.crack.to_dict()
         return out
 
     def save(self, path: str | Path) -> Path:
@@ -262,9 +262,6 @@ class Response:
 
         return plot_response(self, signal, ax=ax)
 
-
-def _crack_dict(c: Crack) -> dict[str, Any]:
-    return {"depth": c.depth, "angle": c.angle, "tooth": c.tooth, "gear": c.gear, "measured_from": c.measured_from}
 
 
 def load(path: str | Path) -> Response | MeshStiffness:

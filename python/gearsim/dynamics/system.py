@@ -299,13 +299,11 @@ class System:
     def from_dict(cls, d: dict[str, Any]) -> System:
         """Inverse of :meth:`to_dict`: the stored masses and inertias as they are, with their
         sources (a dict without ``mass_sources`` gives them as given)."""
-        from ..stiffness.geometry import Gear
-
         d = dict(d)
         pair = d.pop("pair")
         sources = d.pop("mass_sources", None)
         d.pop("mass_source", None)
-        system = cls(GearPair(Gear(**pair["pinion"]), Gear(**pair["wheel"])), **d)
+        system = cls(GearPair.from_dict(pair), **d)
         if sources is not None:
             if not isinstance(sources, dict) or set(sources) != set(MASS_FIELDS) or not all(
                     s in _SOURCES for s in sources.values()):

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from .. import _core
 from .. import _validate as v
@@ -145,6 +145,11 @@ class Crack:
     def q2(self, pair: GearPair, root_model: RootModel = "block") -> float:
         """Stage-2 depth on ``pair`` (m); 0 while in stage 1."""
         return self.resolve(pair, root_model).q2
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as plain values; ``Crack(**d)`` builds it again."""
+        return {"depth": self.depth, "angle": self.angle, "tooth": self.tooth, "gear": self.gear,
+                "measured_from": self.measured_from}
 
     def check_tooth(self, pair: GearPair) -> None:
         """Raise :class:`~gearsim.errors.ParameterError` unless the tooth exists on its gear."""

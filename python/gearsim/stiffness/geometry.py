@@ -233,3 +233,8 @@ class GearPair:
     def to_dict(self) -> dict[str, Any]:
         """Both gears' design data as nested dicts (SI units)."""
         return {"pinion": self.pinion.to_dict(), "wheel": self.wheel.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> GearPair:
+        """Inverse of :meth:`to_dict`."""
+        return cls(Gear(**d["pinion"]), Gear(**d["wheel"]))

@@ -223,13 +223,7 @@ class MeshStiffness:
             "pinion_tooth": self.pinion_tooth,
             "wheel_tooth": self.wheel_tooth,
             "pair": self.pair.to_dict(),
-            "crack": None if self.crack is None else {
-                "depth": self.crack.depth,
-                "angle": self.crack.angle,
-                "tooth": self.crack.tooth,
-                "gear": self.crack.gear,
-                "measured_from": self.crack.measured_from,
-            },
+            "crack": None if self.crack is None else self.crack.to_dict(),
             "root_model": self.root_model,
             "points_per_mesh": self.points_per_mesh,
         }
@@ -254,11 +248,9 @@ class MeshStiffness:
     @classmethod
     def _from_record(cls, rec: NpzRecord) -> MeshStiffness:
         """The inverse of :meth:`save`, from :func:`gearsim._npz.read_npz`'s record."""
-        from .geometry import Gear
-
         meta, arrays = rec.meta, rec.arrays
         try:
-            pair = GearPair(Gear(**meta["pair"]["pinion"]), Gear(**meta["pair"]["wheel"]))
+            pair = GearPair.from_dict(meta["pair"])
             crack = None if meta["crack"] is None else Crack(**meta["crack"])
             return cls(pair=pair, crack=crack, root_model=meta["root_model"], points_per_mesh=meta["points_per_mesh"],
                        **{k: arrays[k] for k in _ARRAYS})
