@@ -68,6 +68,7 @@ use crate::dynamics::simulate::TvmsModel;
 use crate::signal::cwt::{Normalization, WaveletFamily};
 use crate::signal::spectrum::Window;
 use crate::stiffness::crack::{CrackedGear, MeasuredFrom};
+use crate::stiffness::separation::ReliefShape;
 use crate::stiffness::tooth::RootModel;
 
 /// Every string option: (parameter, valid names).
@@ -85,6 +86,7 @@ pub const TABLE: &[(&str, &[&str])] = &[
     (Window::PARAMETER, Window::NAMES),
     (WaveletFamily::PARAMETER, WaveletFamily::NAMES),
     (Normalization::PARAMETER, Normalization::NAMES),
+    (ReliefShape::PARAMETER, ReliefShape::NAMES),
 ];
 
 #[cfg(test)]

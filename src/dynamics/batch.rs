@@ -3,6 +3,7 @@
 //! bit for bit the records of one-by-one runs: each case is integrated on one thread by the
 //! same sequential code, and nothing is shared between cases.
 
+use super::contact::ContactInput;
 use super::model::State;
 use super::params::DynamicsParams;
 pub use super::simulate::CaseError;
@@ -32,6 +33,8 @@ pub struct Case {
     pub params: DynamicsParams,
     pub tvms: Tvms,
     pub crack: Option<CrackSpec>,
+    /// Tooth modifications, deviations and an imposed transmission error (per-pair contact).
+    pub contact: ContactInput,
     pub sampling: Sampling,
     /// Start state at t = 0; None for the frictionless static equilibrium.
     pub initial_state: Option<State>,
@@ -97,7 +100,9 @@ pub fn check_memory(case: &Case) -> Result<(), GearError> {
 /// Builds the model and integrates one case; `cancel` is polled once per step.
 pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseError> {
     check_memory(case)?;
-    let model = kernel::build_model(case.pinion, case.wheel, case.params, case.tvms, case.crack)?;
+    let mut model = kernel::build_model(case.pinion, case.wheel, case.params, case.tvms, case.crack)?;
+    let geometry = crate::stiffness::geometry::PairGeometry::new(case.pinion, case.wheel)?;
+    model.attach_contact(&geometry, case.contact.clone())?;
     let z0 = case.initial_state.unwrap_or_else(|| kernel::static_state(&model));
     let ratio = kernel::stiffness_ratio(&model, &z0);
     let method = match case.method {
@@ -150,6 +155,7 @@ mod tests {
             params,
             tvms: Tvms::Rectangular(2.3e8),
             crack: None,
+            contact: ContactInput::IDEAL,
             sampling: Sampling {
                 fs: 20000.0,
                 first: 0,

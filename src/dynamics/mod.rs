@@ -2,6 +2,7 @@
 //! time-varying mesh stiffness and damping, a backlash dead zone and sliding friction
 //! (docs/dynamics.md), and its simulation on the DOP853 integrator.
 pub mod batch;
+pub mod contact;
 pub mod curve;
 pub mod model;
 pub mod params;

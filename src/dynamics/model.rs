@@ -6,6 +6,7 @@
 //! The mesh deflection is u = R_p phi_p - R_g phi_g - y_p + y_g, the mesh force acts along +y
 //! on the pinion and -y on the wheel.
 
+use super::contact::PairContact;
 use super::curve::StiffnessCurve;
 use super::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
 use crate::ode::Rhs;
@@ -29,6 +30,10 @@ pub struct Mode {
     pub sign: [f64; MAX_PAIRS],
     /// +1 drive-side contact, 0 inside the gap, -1 back-side contact.
     pub region: i8,
+    /// Per-pair path only: each pair slot's contact state (+1, 0, -1 as `region`) and the
+    /// pitch part of its separation (m).
+    pub state: [i8; MAX_PAIRS],
+    pub rigid: [f64; MAX_PAIRS],
 }
 
 /// Mesh quantities at one instant.
@@ -80,6 +85,9 @@ pub struct GearModel {
     /// 1 / (I_m, I_p, I_g, I_l, m_p, m_p, m_g, m_g): the right-hand side multiplies, as a
     /// division costs several multiplications and there are eight per call.
     pub inverse_inertia: [f64; 8],
+    /// Per-pair contact (modifications, deviations, imposed transmission error); None runs
+    /// the aggregate model.
+    pub contact: Option<PairContact>,
 }
 
 impl GearModel {
@@ -108,7 +116,15 @@ impl GearModel {
         let travel = self.travel(t);
         let n = (travel / self.base_pitch).floor() as i64;
         let tau = travel - n as f64 * self.base_pitch;
-        let mut mode = Mode { n, pairs: 0, cracked: [false; MAX_PAIRS], sign: [0.0; MAX_PAIRS], region };
+        let mut mode = Mode {
+            n,
+            pairs: 0,
+            cracked: [false; MAX_PAIRS],
+            sign: [0.0; MAX_PAIRS],
+            region,
+            state: [region; MAX_PAIRS],
+            rigid: [0.0; MAX_PAIRS],
+        };
         for j in 0..MAX_PAIRS {
             let s = self.contact_start + tau + j as f64 * self.base_pitch;
             if s > self.contact_end {
@@ -117,6 +133,10 @@ impl GearModel {
             mode.pairs += 1;
             mode.cracked[j] = self.holds_crack(n - j as i64);
             mode.sign[j] = if s >= self.pitch_point { 1.0 } else { -1.0 };
+            if let Some(c) = &self.contact {
+                let (tp, tw) = self.teeth_of(n - j as i64);
+                mode.rigid[j] = c.rigid(tp, tw);
+            }
         }
         mode
     }
@@ -158,6 +178,9 @@ impl GearModel {
         if self.constant_mesh && mode.pairs > 0 {
             stiffness = self.mean_stiffness;
             k = [stiffness / mode.pairs as f64; MAX_PAIRS];
+        }
+        if let Some(c) = &self.contact {
+            return self.mesh_per_pair(c, t, z, mode, &k, &s);
         }
         let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
         let du = self.r_p * z[9] - self.r_g * z[10] - z[13] + z[15];

@@ -149,6 +149,7 @@ pub fn build_model(
             1.0 / params.wheel_mass,
             1.0 / params.wheel_mass,
         ],
+        contact: None,
     };
     let (mean, loss) = period_averages(&model);
     model.mean_stiffness = mean;
@@ -168,6 +169,13 @@ pub fn breakpoint_fractions(model: &GearModel) -> Vec<f64> {
     let eps = (model.contact_end - model.contact_start) / model.base_pitch;
     let pitch = (model.pitch_point - model.contact_start) / model.base_pitch;
     let mut f = vec![0.0, eps.fract(), pitch.rem_euclid(1.0)];
+    if let Some(c) = &model.contact {
+        // where a relief starts, the separation has a kink
+        for s in c.kinks() {
+            let x = ((s - model.contact_start) / model.base_pitch).rem_euclid(1.0);
+            f.push(if x > 1.0 - 1e-12 { 0.0 } else { x });
+        }
+    }
     f.sort_by(f64::total_cmp);
     f.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     f
@@ -213,7 +221,7 @@ fn period_averages(model: &GearModel) -> (f64, f64) {
 }
 
 fn clone_shallow(m: &GearModel) -> GearModel {
-    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, ..*m }
+    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, ..*m }
 }
 
 /// Static equilibrium at the mean stiffness without friction forces (docs/dynamics.md §10); the
@@ -223,7 +231,12 @@ pub fn static_state(model: &GearModel) -> State {
     let n0 = p.motor_torque / model.r_p;
     let y_p = n0 / p.bearing_stiffness;
     let y_g = -n0 / p.bearing_stiffness;
-    let dte = p.backlash + n0 / model.mean_stiffness + y_p - y_g;
+    let mut dte = p.backlash + n0 / model.mean_stiffness + y_p - y_g;
+    if model.contact.is_some() {
+        // with separations the quasi-static deflection at t = 0 differs from N0 / K(0) by
+        // what the separations add (0 for ideal teeth)
+        dte += static_offset(model, n0);
+    }
     let phi_g = -dte / model.r_g;
     let mut z = State::zeros();
     z[0] = p.motor_torque / p.motor_coupling_stiffness;
@@ -232,6 +245,33 @@ pub fn static_state(model: &GearModel) -> State {
     z[5] = y_p;
     z[7] = y_g;
     z
+}
+
+/// delta(0) - N0 / K(0): the quasi-static deflection of the pairs in contact at t = 0 with
+/// their separations, less that of ideal teeth.
+fn static_offset(model: &GearModel, n0: f64) -> f64 {
+    let mode = model.mode_at(0.0, 1);
+    let mut z = State::zeros();
+    let mut k = [0.0; super::model::MAX_PAIRS];
+    let mut e = [0.0; super::model::MAX_PAIRS];
+    let mut g = [0.0; 2 * super::model::MAX_PAIRS];
+    // at z = 0 and b = 0 the drive boundary is -e: evaluate it with the backlash removed
+    let b = model.p.backlash;
+    z[1] = b / model.r_p;
+    model.pair_gaps(0.0, &z, &mode, &mut g);
+    let mut total = 0.0;
+    for j in 0..mode.pairs {
+        let s = model.contact_start + model.travel(0.0) - (mode.n - j as i64) as f64 * model.base_pitch;
+        let curve = match (&model.crack, mode.cracked[j]) {
+            (Some((_, _, curve)), true) => curve,
+            _ => &model.healthy,
+        };
+        k[j] = curve.eval(s);
+        total += k[j];
+        e[j] = -g[2 * j];
+    }
+    let delta = crate::stiffness::separation::static_deflection(&k[..mode.pairs], &e[..mode.pairs], n0);
+    if delta.is_finite() && total > 0.0 { delta - n0 / total } else { 0.0 }
 }
 
 /// The integrator.
@@ -337,6 +377,50 @@ fn region_of(model: &GearModel, z: &State) -> i8 {
     }
 }
 
+/// The contact state after boundary `which` (0 drive side, 1 back side) is crossed.
+fn switch(state: i8, which: usize) -> i8 {
+    match (state, which) {
+        (1, 0) => 0,
+        (0, 0) => 1,
+        (0, 1) => -1,
+        (-1, 1) => 0,
+        (r, _) => r,
+    }
+}
+
+/// At a restart the state sits on a switching surface; a value on the wrong side by
+/// round-off would fire the same event again. Reports 0 there (no sign yet) instead.
+fn settle(state: i8, g: &mut [f64]) {
+    let (want_lower, want_upper) = match state {
+        1 => (1.0, 1.0),
+        0 => (-1.0, 1.0),
+        _ => (-1.0, -1.0),
+    };
+    if g[0] * want_lower < 0.0 {
+        g[0] = 0.0;
+    }
+    if g[1] * want_upper < 0.0 {
+        g[1] = 0.0;
+    }
+}
+
+/// Per-pair path: the pairs of `mode` that were in the previous segment keep their contact
+/// state; a pair entering contact takes the state its boundaries give at (t, z), so a
+/// relieved or separated pair can enter open (docs/real_gears.md §2).
+fn carry_states(model: &GearModel, mode: &mut Mode, previous: Option<&Mode>, t: f64, z: &State) {
+    for j in 0..mode.pairs {
+        let count = mode.n - j as i64;
+        let kept = previous.and_then(|p| {
+            let slot = p.n - count;
+            (slot >= 0 && (slot as usize) < p.pairs).then(|| p.state[slot as usize])
+        });
+        mode.state[j] = match kept {
+            Some(s) => s,
+            None => model.classify_pair(t, z, mode, j),
+        };
+    }
+}
+
 /// Integrates from `z0` at t = 0 with `method` and samples the record. The record is
 /// allocated first, whole: a size the allocator refuses is an error, not an abort.
 pub fn simulate(
@@ -401,11 +485,14 @@ fn run<S: SegmentSolver<16>>(
     // time of the next sample, k / fs, kept alongside so the per-step test needs no division
     let next_t = std::cell::Cell::new(k_first as f64 / fs);
     let b = model.p.backlash;
-    let n_events = if b > 0.0 { 2 } else { 0 };
+    let per_pair = model.contact.is_some();
     let mut z = z0;
     let mut region = region_of(model, &z);
     let (mut period, mut idx) = (0i64, 1usize);
     let mut t = 0.0;
+    // per-pair path: the previous segment's mode, whose pair states carry over to the pairs
+    // still in contact
+    let mut previous: Option<Mode> = None;
     // The mesh repeats itself: the first step that worked after each kind of breakpoint
     // last period is a better first guess than the step carried over the jump.
     let mut first_steps = vec![0.0; fractions.len()];
@@ -430,43 +517,49 @@ fn run<S: SegmentSolver<16>>(
             tb = k_near / fs;
         }
         let tb = tb.min(t_stop);
-        let mode = model.mode_at(0.5 * (t + tb), region);
+        let mut mode = model.mode_at(0.5 * (t + tb), region);
+        if per_pair {
+            carry_states(model, &mut mode, previous.as_ref(), t, &z);
+            let lost = mode.state[..mode.pairs].iter().all(|&s| s == 0);
+            rec.contact_lost |= lost;
+        }
         rec.segments += 1;
         let kind = (idx + fractions.len() - 1) % fractions.len();
         if first_steps[kind] > 0.0 {
             solver.set_step_size(first_steps[kind]);
         }
+        let n_events = if per_pair {
+            2 * mode.pairs
+        } else if b > 0.0 {
+            2
+        } else {
+            0
+        };
         let mut first_of_segment = true;
         loop {
-            let mode = Mode { region, ..mode };
+            let current = if per_pair { mode } else { Mode { region, ..mode } };
             let record = &mut rec;
             let end = solver
                 .integrate_segment(
-                    model.segment_rhs(mode),
+                    model.segment_rhs(current),
                     t,
                     z,
                     tb,
                     n_events,
                     |tt, y, g| {
-                        if let [lower, upper] = g {
+                        if per_pair {
+                            model.pair_gaps(tt, y, &current, g);
+                            if tt == t {
+                                for j in 0..current.pairs {
+                                    settle(current.state[j], &mut g[2 * j..2 * j + 2]);
+                                }
+                            }
+                        } else if let [lower, upper] = g {
                             let gap = model.gap_coordinate(y);
                             *lower = gap - b;
                             *upper = gap + b;
                             if tt == t {
-                                // At a restart the state sits on the switching surface; a
-                                // value on the wrong side by round-off would fire the same
-                                // event again. Report 0 there (no sign yet) instead.
-                                let (want_lower, want_upper) = match region {
-                                    1 => (1.0, 1.0),
-                                    0 => (-1.0, 1.0),
-                                    _ => (-1.0, -1.0),
-                                };
-                                if *lower * want_lower < 0.0 {
-                                    *lower = 0.0;
-                                }
-                                if *upper * want_upper < 0.0 {
-                                    *upper = 0.0;
-                                }
+                                settle(region, g);
                             }
                         }
                     },
@@ -478,7 +571,7 @@ fn run<S: SegmentSolver<16>>(
                                 break;
                             }
                             let zk = d.eval(tk);
-                            record.push(tk, &zk, || model.rhs(tk, &zk, &mode));
+                            record.push(tk, &zk, || model.rhs(tk, &zk, &current));
                             next_k.set(next_k.get() + 1);
                             next_t.set(next_k.get() as f64 / fs);
                         }
@@ -496,20 +589,25 @@ fn run<S: SegmentSolver<16>>(
                 None => break,
                 Some(i) => {
                     rec.events += 1;
-                    region = match (region, i) {
-                        (1, 0) => 0,
-                        (0, 0) => 1,
-                        (0, 1) => -1,
-                        (-1, 1) => 0,
-                        (r, _) => r,
-                    };
-                    rec.contact_lost |= region != 1;
-                    rec.back_contact |= region == -1;
+                    if per_pair {
+                        let j = i / 2;
+                        mode.state[j] = switch(mode.state[j], i % 2);
+                        let states = &mode.state[..mode.pairs];
+                        rec.contact_lost |= states.iter().all(|&s| s == 0);
+                        rec.back_contact |= states.iter().any(|&s| s == -1);
+                    } else {
+                        region = switch(region, i);
+                        rec.contact_lost |= region != 1;
+                        rec.back_contact |= region == -1;
+                    }
                     if t >= tb {
                         break;
                     }
                 }
             }
+        }
+        if per_pair {
+            previous = Some(mode);
         }
     }
     rec.stats = solver.stats();

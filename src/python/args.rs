@@ -2,11 +2,13 @@
 //! dataclasses, read by attribute. Python checks their types; the kernels check their ranges
 //! and options (at construction through the `check_*` functions, and again when they run), and their errors
 //! map onto `gearsim.errors`.
+use crate::dynamics::contact::{ContactInput, Harmonic};
 use crate::dynamics::params::DynamicsParams;
 use crate::dynamics::simulate::Tvms;
 use crate::error::GearError;
 use crate::stiffness::crack::{CrackSpec, CrackedGear, MeasuredFrom, check_tooth};
 use crate::stiffness::geometry::{GearSpec, check_teeth};
+use crate::stiffness::separation::{GearSurface, Modification, ToothTable};
 use pyo3::prelude::*;
 
 #[derive(FromPyObject)]
@@ -33,9 +35,85 @@ pub struct PyGear {
     dedendum_coefficient: f64,
     #[pyo3(attribute)]
     tip_radius_coefficient: f64,
+    #[pyo3(attribute)]
+    modification: Option<PyModification>,
+    #[pyo3(attribute)]
+    error_table: Option<PyErrorTable>,
+}
+
+/// `gearsim.ToothModification`.
+#[derive(FromPyObject)]
+pub struct PyModification {
+    #[pyo3(attribute)]
+    tip_relief: f64,
+    #[pyo3(attribute)]
+    tip_relief_length: f64,
+    #[pyo3(attribute)]
+    root_relief: f64,
+    #[pyo3(attribute)]
+    root_relief_length: f64,
+    #[pyo3(attribute)]
+    shape: String,
+}
+
+impl PyModification {
+    pub fn spec(&self) -> Result<Modification, GearError> {
+        let m = Modification {
+            tip_relief: self.tip_relief,
+            tip_relief_length: self.tip_relief_length,
+            root_relief: self.root_relief,
+            root_relief_length: self.root_relief_length,
+            shape: self.shape.parse()?,
+        };
+        m.validate()?;
+        Ok(m)
+    }
+}
+
+/// A gear's drawn deviations (`ErrorTable` of gearsim.stiffness.tooth_errors), m and rad.
+#[derive(FromPyObject)]
+pub struct PyErrorTable {
+    #[pyo3(attribute)]
+    profile_slope: Vec<f64>,
+    #[pyo3(attribute)]
+    profile_form: Vec<f64>,
+    #[pyo3(attribute)]
+    form_phase: Vec<f64>,
+    #[pyo3(attribute)]
+    form_cycles: f64,
+    #[pyo3(attribute)]
+    pitch_position: Vec<f64>,
+    #[pyo3(attribute)]
+    runout: f64,
+    #[pyo3(attribute)]
+    runout_phase: f64,
+}
+
+impl PyErrorTable {
+    fn table(&self) -> ToothTable {
+        ToothTable {
+            profile_slope: self.profile_slope.clone(),
+            profile_form: self.profile_form.clone(),
+            form_phase: self.form_phase.clone(),
+            form_cycles: self.form_cycles,
+            pitch_position: self.pitch_position.clone(),
+            runout: self.runout,
+            runout_phase: self.runout_phase,
+        }
+    }
 }
 
 impl PyGear {
+    /// The gear's tooth surfaces: its modification (ranges checked) and its deviations.
+    pub fn surface(&self) -> Result<GearSurface, GearError> {
+        let modification = self.modification.as_ref().map(PyModification::spec).transpose()?.unwrap_or(Modification::NONE);
+        let errors = self.error_table.as_ref().map(PyErrorTable::table);
+        if let Some(t) = &errors {
+            t.check(u32::try_from(self.teeth).unwrap_or(0))?;
+        }
+        Ok(GearSurface { modification, errors })
+    }
+
     /// The gear as the kernel reads it. A tooth count that does not fit is read as 0, which
     /// the kernel refuses; `checked_spec` names the count given.
     pub fn spec(&self) -> GearSpec {
@@ -147,6 +225,8 @@ pub struct PySystem {
     rectangular_pair_stiffness: f64,
     #[pyo3(attribute)]
     root_model: String,
+    #[pyo3(attribute)]
+    transmission_error: Vec<(f64, f64, f64)>,
 }
 
 impl PySystem {
@@ -180,5 +260,14 @@ impl PySystem {
         };
         let tvms = Tvms::new(self.tvms.parse()?, self.root_model.parse()?, self.rectangular_pair_stiffness)?;
         Ok((p, tvms))
+    }
+
+    /// The per-pair contact input of this system on these gears.
+    pub fn contact(&self, pinion: &PyGear, wheel: &PyGear) -> Result<ContactInput, GearError> {
+        let transmission_error =
+            self.transmission_error.iter().map(|&(amplitude, harmonic, phase)| Harmonic { amplitude, harmonic, phase }).collect();
+        let te = ContactInput { pinion: pinion.surface()?, wheel: wheel.surface()?, transmission_error };
+        Harmonic::check(&te.transmission_error)?;
+        Ok(te)
     }
 }

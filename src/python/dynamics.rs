@@ -6,6 +6,7 @@ use super::args::{PyCrack, PyGear, PySystem};
 use super::errors::{solver_error, to_py};
 use super::runtime::{internal, interruptible, pool, rows};
 use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
+use crate::dynamics::contact;
 use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::record::Outputs;
 use crate::dynamics::simulate::{self as kernel, Method, Sampling};
@@ -97,6 +98,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
         1 => None,
         factor => Some(Decimation { factor, samples: c.count }),
     };
+    let contact = c.system.contact(&c.pinion, &c.wheel)?;
     let s = &c.sampling;
     let case = Case {
         pinion: c.pinion.spec(),
@@ -104,6 +106,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
         params,
         tvms,
         crack,
+        contact,
         sampling: Sampling { fs: s.fs, first: s.first, count: s.count, rtol: c.rtol, atol, max_steps: c.max_steps, outputs },
         initial_state,
         method,
@@ -263,6 +266,7 @@ pub fn check_system(py: Python<'_>, system: PySystem, pinion: PyGear, wheel: PyG
         let crack = crack.as_ref().map(PyCrack::spec).transpose()?;
         tvms.check_crack(crack.as_ref())?;
         let pair = PairGeometry::new(pinion.spec(), wheel.spec())?;
+        contact::resolve(&params, &pair, system.contact(&pinion, &wheel)?)?;
         Ok(params.implausible(&pair))
     };
     run().map_err(|e| to_py(py, e))

@@ -4,7 +4,7 @@
 //! (Python checks only the types; valid but implausible values come back as warnings that
 //! Python emits as `ValidityWarning`s at the caller's line); the kernels check again when they
 //! run, and their errors map onto `gearsim.errors`.
-use super::args::{PyCrack, PyGear};
+use super::args::{PyCrack, PyGear, PyModification};
 use super::errors::to_py;
 use super::runtime::{internal, rows};
 use crate::error::GearError;
@@ -12,6 +12,7 @@ use crate::stiffness::fillet::{self, FilletFoundation};
 use crate::stiffness::geometry::{GearGeometry, PairGeometry};
 use crate::stiffness::iso6336 as iso;
 use crate::stiffness::mesh::{self, PairModel};
+use crate::stiffness::separation::Separation;
 use crate::stiffness::tooth::RootModel;
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -51,6 +52,12 @@ pub fn gear_geometry<'py>(py: Python<'py>, gear: PyGear) -> PyResult<Bound<'py, 
 #[pyfunction]
 pub fn pair_geometry<'py>(py: Python<'py>, pinion: PyGear, wheel: PyGear) -> PyResult<Bound<'py, PyDict>> {
     let g = PairGeometry::new(pinion.spec(), wheel.spec()).map_err(|e| to_py(py, e))?;
+    // relief lengths against this pair's path of contact
+    pinion
+        .surface()
+        .and_then(|p| Ok((p, wheel.surface()?)))
+        .and_then(|(p, w)| Separation::new(&g, p, w))
+        .map_err(|e| to_py(py, e))?;
     let d = PyDict::new(py);
     d.set_item("pinion", gear_dict(py, &g.pinion)?)?;
     d.set_item("wheel", gear_dict(py, &g.wheel)?)?;
@@ -168,6 +175,7 @@ pub fn check_gear(py: Python<'_>, gear: PyGear) -> PyResult<Vec<String>> {
         let mut warnings = spec.implausible();
         let g = GearGeometry::new(spec)?;
         warnings.extend(fillet::fit_warning(&g));
+        warnings.extend(gear.surface()?.modification.implausible(spec.module));
         Ok(warnings)
     };
     run().map_err(|e| to_py(py, e))
@@ -182,4 +190,10 @@ pub fn check_crack(py: Python<'_>, crack: PyCrack, pinion: Option<PyGear>, wheel
         _ => None,
     };
     crack.spec_on(teeth).and_then(|c| c.validate()).map_err(|e| to_py(py, e))
+}
+
+/// Checks one tooth modification's ranges and shape (those that need no gear pair).
+#[pyfunction]
+pub fn check_modification(py: Python<'_>, modification: PyModification) -> PyResult<()> {
+    modification.spec().map(|_| ()).map_err(|e| to_py(py, e))
 }

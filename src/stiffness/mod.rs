@@ -5,4 +5,5 @@ pub mod geometry;
 pub mod iso6336;
 pub mod mesh;
 pub mod quadrature;
+pub mod separation;
 pub mod tooth;

@@ -113,6 +113,12 @@ class System:
         Pair stiffness of the rectangular model, 2.3e8 N/m.
     root_model : {"block", "tian"}
         Root model of the potential-energy TVMS (see :mod:`gearsim.stiffness`).
+    transmission_error : sequence of (amplitude, harmonic, phase), default ()
+        An imposed transmission error e = sum a sin(k Z1 Theta + phi) (Kahraman and Singh
+        1990): amplitude a in m along the line of action (e > 0 is a gap), harmonic k > 0 of
+        the mesh frequency, phase phi in rad, with Theta the nominal pinion angle (pinion
+        tooth 0 enters contact at Theta = 0, t = 0). It acts on every tooth pair as u - e, so
+        the teeth can separate; at constant speed it is sum a sin(2 pi k f_mesh t + phi).
 
     Attributes
     ----------
@@ -187,6 +193,7 @@ class System:
     tvms: Literal["potential_energy", "rectangular", "constant"] = "potential_energy"
     rectangular_pair_stiffness: float = 2.3e8
     root_model: Literal["block", "tian"] = "block"
+    transmission_error: tuple[tuple[float, float, float], ...] = ()
     _mass_sources: tuple[str, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -201,8 +208,10 @@ class System:
         for f in fields(self):
             if f.name in _CHOICES:
                 v.string(f.name, getattr(self, f.name))
-            elif f.name not in ("pair", "contact_gated_damping", "density", "mass_source", "_mass_sources"):
+            elif f.name not in ("pair", "contact_gated_damping", "density", "mass_source", "_mass_sources",
+                                "transmission_error"):
                 object.__setattr__(self, f.name, v.number(f.name, getattr(self, f.name)))
+        object.__setattr__(self, "transmission_error", _harmonics(self.transmission_error))
         if not isinstance(self.contact_gated_damping, bool):
             raise ParameterTypeError(f"contact_gated_damping must be a bool, got {self.contact_gated_damping!r}")
         v.warn_validity(_core.check_system(self, self.pair.pinion, self.pair.wheel))
@@ -292,6 +301,7 @@ class System:
             if f.init:
                 value = getattr(self, f.name)
                 out[f.name] = value.to_dict() if isinstance(value, GearPair) else value
+        out["transmission_error"] = [list(h) for h in self.transmission_error]
         out["mass_sources"] = self.mass_sources
         return out
 
@@ -321,3 +331,22 @@ class System:
             crack.check_tooth(self.pair)
         pieces = _core.pair_stiffness_curve(self.pair.pinion, self.pair.wheel, self, crack)
         return PairStiffnessCurve(tuple((lo, hi, np.asarray(c)) for lo, hi, c in pieces))
+
+
+def _harmonics(value: Any) -> tuple[tuple[float, float, float], ...]:
+    """``transmission_error`` as a tuple of (amplitude, harmonic, phase) floats."""
+    try:
+        items = list(value)
+    except TypeError:
+        raise ParameterTypeError("transmission_error must be a sequence of (amplitude_m, harmonic, phase_rad) "
+                                 f"triples, got {type(value).__name__}") from None
+    out = []
+    for i, h in enumerate(items):
+        try:
+            a, k, phi = h
+        except (TypeError, ValueError):
+            raise ParameterTypeError(f"transmission_error[{i}] must be an (amplitude_m, harmonic, phase_rad) triple, "
+                                     f"got {h!r}") from None
+        out.append((v.number(f"transmission_error[{i}] amplitude", a), v.number(f"transmission_error[{i}] harmonic", k),
+                    v.number(f"transmission_error[{i}] phase", phi)))
+    return tuple(out)

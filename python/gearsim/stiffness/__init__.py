@@ -6,7 +6,8 @@ from __future__ import annotations
 from .crack import Crack, CrackGeometry
 from .geometry import Gear, GearPair
 from .iso6336 import Iso6336Stiffness, iso6336_stiffness
+from .modification import ToothModification
 from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
 
 __all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
-           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness"]
+           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothModification"]

@@ -9,6 +9,8 @@ from typing import Any
 from .. import _core
 from .. import _validate as v
 from ..errors import ParameterTypeError
+from .modification import ToothModification
+from .tooth_errors import ErrorTable, ToothErrors
 
 __all__ = ["Gear", "GearPair"]
 
@@ -42,6 +44,13 @@ class Gear:
         h_f*: root radius r_f = r_p - h_f* m; also the cutter addendum that sets the fillet.
     tip_radius_coefficient : float, default 0.38
         Cutter tip radius rho* (ISO 53 profile A), in [0, h_f*).
+    modification : ToothModification, optional
+        Tip and root relief of every tooth (:class:`~gearsim.ToothModification`); a dict of
+        its fields is accepted (as :meth:`to_dict` writes it). Default: none.
+    errors : ToothErrors, optional
+        Manufacturing deviations per tooth (:class:`~gearsim.ToothErrors`, drawn
+        reproducibly from its seed or given per tooth); a dict as :meth:`to_dict` writes it is
+        accepted. Default: none (ideal teeth).
 
     Notes
     -----
@@ -81,7 +90,10 @@ class Gear:
     addendum_coefficient: float = field(default=1.0, kw_only=True)
     dedendum_coefficient: float = field(default=1.25, kw_only=True)
     tip_radius_coefficient: float = field(default=0.38, kw_only=True)
+    modification: ToothModification | None = field(default=None, kw_only=True)
+    errors: Any = field(default=None, kw_only=True)
     _geometry: dict[str, Any] = field(init=False, repr=False, compare=False, hash=False)
+    _error_table: Any = field(init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         # types here, ranges and geometry in the kernel (one owner, one message)
@@ -89,6 +101,9 @@ class Gear:
         for name in ("module", "face_width", "bore_radius", "pressure_angle", "youngs_modulus", "poisson_ratio",
                      "addendum_coefficient", "dedendum_coefficient", "tip_radius_coefficient"):
             object.__setattr__(self, name, v.number(name, getattr(self, name)))
+        object.__setattr__(self, "modification", _modification(self.modification))
+        object.__setattr__(self, "errors", _errors(self.errors))
+        object.__setattr__(self, "_error_table", None if self.errors is None else self.errors.table(self))
         found = _core.check_gear(self)
         object.__setattr__(self, "_geometry", dict(_core.gear_geometry(self)))
         v.warn_validity(found)
@@ -123,9 +138,40 @@ class Gear:
         """theta_f of the fillet-foundation model: centre line to fillet end on the root (rad)."""
         return self._geometry["fillet_angle"]
 
+    @property
+    def error_table(self) -> ErrorTable | None:
+        """The per-tooth deviations of :attr:`errors` resolved on this gear (m, rad), or None."""
+        return self._error_table
+
+    @property
+    def is_ideal(self) -> bool:
+        """True for unmodified teeth without deviations."""
+        return (self.modification is None or self.modification.is_none) and self.errors is None
+
     def to_dict(self) -> dict[str, Any]:
-        """The design data as a plain dict (SI units)."""
-        return {k: getattr(self, k) for k in self.__dataclass_fields__ if not k.startswith("_")}
+        """The design data as a plain dict (SI units); the modification and the errors as
+        nested dicts (None when absent)."""
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__ if not k.startswith("_")}
+        for k in ("modification", "errors"):
+            if out[k] is not None:
+                out[k] = out[k].to_dict()
+        return out
+
+
+def _modification(m: object) -> ToothModification | None:
+    if m is None or isinstance(m, ToothModification):
+        return m
+    if isinstance(m, dict):
+        return ToothModification(**m)
+    raise ParameterTypeError(f"modification must be a gearsim.ToothModification, got {type(m).__name__}")
+
+
+def _errors(e: object) -> Any:
+    if e is None or isinstance(e, ToothErrors):
+        return e
+    if isinstance(e, dict):
+        return ToothErrors.from_dict(e)
+    raise ParameterTypeError(f"errors must be a gearsim.ToothErrors, got {type(e).__name__}")
 
 
 @dataclass(frozen=True)

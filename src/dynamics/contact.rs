@@ -1,0 +1,261 @@
+//! Per-pair contact (docs/real_gears.md §2): every tooth pair in contact has its own
+//! deflection u_i = u - e_i(t), its own dead zone and its own contact events, where e_i is
+//! its no-load separation (modifications, manufacturing deviations, runout, an imposed
+//! transmission error). The aggregate model of `model.rs` (K(t) f(u)) is the special case of
+//! no separations and stays the code path for it, bit for bit.
+
+use super::model::{GearModel, MAX_PAIRS, MeshState, Mode, State};
+use super::params::{DeadZone, DynamicsParams, FrictionSplit, MeshDamping};
+use crate::error::{GearError, Result};
+use crate::stiffness::geometry::PairGeometry;
+use crate::stiffness::separation::{GearSurface, Separation};
+
+/// One harmonic of an imposed transmission error: e(Theta) = amplitude sin(harmonic Z1 Theta
+/// + phase), a gap when positive (Kahraman and Singh 1990).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Harmonic {
+    /// m along the line of action.
+    pub amplitude: f64,
+    /// Multiple of the mesh frequency (> 0).
+    pub harmonic: f64,
+    /// rad.
+    pub phase: f64,
+}
+
+impl Harmonic {
+    pub fn check(list: &[Harmonic]) -> Result<()> {
+        for h in list {
+            if !h.amplitude.is_finite() {
+                return Err(GearError::parameter("transmission_error amplitude", h.amplitude, "a finite number (m)"));
+            }
+            if !(h.harmonic.is_finite() && h.harmonic > 0.0) {
+                return Err(GearError::parameter(
+                    "transmission_error harmonic",
+                    h.harmonic,
+                    "a finite number > 0 (multiple of the mesh frequency)",
+                ));
+            }
+            if !h.phase.is_finite() {
+                return Err(GearError::parameter("transmission_error phase", h.phase, "a finite number (rad)"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Sources of separation of one gear pair, as the caller gives them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactInput {
+    pub pinion: GearSurface,
+    pub wheel: GearSurface,
+    pub transmission_error: Vec<Harmonic>,
+}
+
+impl ContactInput {
+    pub const IDEAL: ContactInput =
+        ContactInput { pinion: GearSurface::IDEAL, wheel: GearSurface::IDEAL, transmission_error: Vec::new() };
+}
+
+/// What the per-pair right-hand side needs beyond the aggregate model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairContact {
+    pub separation: Option<Separation>,
+    pub transmission_error: Vec<Harmonic>,
+    /// Z1 / Z2 (wheel angle per pinion angle) and Z1.
+    rho: f64,
+    z1: f64,
+}
+
+impl PairContact {
+    /// Checks the input against the pair; `None` when nothing separates the teeth (the
+    /// aggregate path then runs).
+    pub fn new(g: &PairGeometry, input: ContactInput) -> Result<Option<PairContact>> {
+        Harmonic::check(&input.transmission_error)?;
+        let separation = Separation::new(g, input.pinion, input.wheel)?;
+        let te: Vec<Harmonic> = input.transmission_error.into_iter().filter(|h| h.amplitude != 0.0).collect();
+        if separation.is_none() && te.is_empty() {
+            return Ok(None);
+        }
+        let (z1, z2) = (g.pinion.spec.teeth as f64, g.wheel.spec.teeth as f64);
+        Ok(Some(PairContact { separation, transmission_error: te, rho: z1 / z2, z1 }))
+    }
+
+    /// Separation common to every pair (runout and the imposed transmission error, m) and its
+    /// rate (m/s) at nominal pinion angle theta (rad) and speed omega (rad/s).
+    #[inline]
+    fn common(&self, theta: f64, omega: f64) -> (f64, f64) {
+        let (mut e, mut de) = match &self.separation {
+            Some(s) => s.runout(theta, self.rho),
+            None => (0.0, 0.0),
+        };
+        for h in &self.transmission_error {
+            let w = h.harmonic * self.z1;
+            let (s, c) = (w * theta + h.phase).sin_cos();
+            e += h.amplitude * s;
+            de += h.amplitude * c * w;
+        }
+        (e, de * omega)
+    }
+
+    /// Pitch part of pair slot j's separation (m), fixed while the pair meshes.
+    pub fn rigid(&self, tp: usize, tw: usize) -> f64 {
+        self.separation.as_ref().map_or(0.0, |s| s.rigid(tp, tw))
+    }
+
+    /// Positions along the line of action where a separation has a kink (m from N1).
+    pub fn kinks(&self) -> Vec<f64> {
+        self.separation.as_ref().map_or(Vec::new(), |s| s.kinks())
+    }
+}
+
+/// The two contact boundaries of one pair and their rates: drive side u - e - b (closed while
+/// > 0) and back side u - r + relief + b (closed while < 0). The back flank carries the
+/// modifications only (its deviations are not drawn) and shares the rigid part, whose sign
+/// relative to the coast gap is the reverse of the drive side's.
+#[derive(Debug, Clone, Copy)]
+struct Boundaries {
+    drive: f64,
+    drive_rate: f64,
+    coast: f64,
+    coast_rate: f64,
+}
+
+/// The per-pair contact of `input` on pair `g` with parameters `p`, every range checked;
+/// None for ideal teeth without an imposed transmission error.
+pub fn resolve(p: &DynamicsParams, g: &PairGeometry, input: ContactInput) -> Result<Option<PairContact>> {
+    let contact = PairContact::new(g, input)?;
+    if contact.is_some() && p.deadzone == DeadZone::Torsional {
+        return Err(GearError::Unsupported {
+            name: DeadZone::PARAMETER,
+            value: DeadZone::Torsional.name(),
+            reason: "is the paper's aggregate form, without per-pair contact: use deadzone_on = 'full' with tooth modifications, deviations or a transmission error".into(),
+        });
+    }
+    Ok(contact)
+}
+
+impl GearModel {
+    /// Checks the contact input and attaches it (the model then runs the per-pair path).
+    pub fn attach_contact(&mut self, g: &PairGeometry, input: ContactInput) -> Result<()> {
+        self.contact = resolve(&self.p, g, input)?;
+        Ok(())
+    }
+
+    /// Pinion and wheel tooth of the pair that entered at mesh count `count`.
+    #[inline]
+    pub fn teeth_of(&self, count: i64) -> (usize, usize) {
+        (count.rem_euclid(self.teeth.0 as i64) as usize, count.rem_euclid(self.teeth.1 as i64) as usize)
+    }
+
+    #[inline(always)]
+    fn boundaries(&self, c: &PairContact, t: f64, z: &State, mode: &Mode, out: &mut [Boundaries; MAX_PAIRS]) {
+        let omega = self.p.pinion_speed;
+        let travel = self.travel(t);
+        let s_dot = self.rb_p * omega;
+        let (ec, dec) = c.common(omega * t, omega);
+        let b = self.p.backlash;
+        let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
+        let du = self.r_p * z[9] - self.r_g * z[10] - z[13] + z[15];
+        for j in 0..mode.pairs {
+            let s = self.contact_start + travel - (mode.n - j as i64) as f64 * self.base_pitch;
+            let (tp, tw) = self.teeth_of(mode.n - j as i64);
+            let r = mode.rigid[j] + ec;
+            let (flank, d_flank, relief, d_relief) = match &c.separation {
+                Some(sep) => {
+                    let (p, dp) = sep.flank(tp, tw, s);
+                    let (q, dq) = sep.relief(s);
+                    (p, dp, q, dq)
+                }
+                None => (0.0, 0.0, 0.0, 0.0),
+            };
+            out[j] = Boundaries {
+                drive: u - r - flank - b,
+                drive_rate: du - dec - d_flank * s_dot,
+                coast: u - r + relief + b,
+                coast_rate: du - dec + d_relief * s_dot,
+            };
+        }
+    }
+
+    /// The event functions of the per-pair path: two per pair slot, drive and back side.
+    pub fn pair_gaps(&self, t: f64, z: &State, mode: &Mode, g: &mut [f64]) {
+        let Some(c) = &self.contact else { return };
+        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_PAIRS];
+        self.boundaries(c, t, z, mode, &mut bd);
+        for j in 0..mode.pairs {
+            g[2 * j] = bd[j].drive;
+            g[2 * j + 1] = bd[j].coast;
+        }
+    }
+
+    /// Contact state of pair slot j from its boundaries at (t, z): drive, back side or open.
+    pub fn classify_pair(&self, t: f64, z: &State, mode: &Mode, j: usize) -> i8 {
+        let mut g = [0.0; 2 * MAX_PAIRS];
+        self.pair_gaps(t, z, mode, &mut g);
+        if g[2 * j] > 0.0 {
+            1
+        } else if g[2 * j + 1] < 0.0 {
+            -1
+        } else {
+            0
+        }
+    }
+
+    /// Mesh force, damping and friction of the per-pair path: N = sum_i N_i with
+    /// N_i = k_i f_i + c_i du_i (damping gated per pair), friction from each pair's own N_i.
+    #[inline(always)]
+    pub(super) fn mesh_per_pair(&self, c: &PairContact, t: f64, z: &State, mode: &Mode, k: &[f64; MAX_PAIRS], s: &[f64; MAX_PAIRS]) -> MeshState {
+        let p = &self.p;
+        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_PAIRS];
+        self.boundaries(c, t, z, mode, &mut bd);
+        // stiffness of the pairs the damping acts on: the closed ones, or all when not gated
+        let mut k_closed = 0.0;
+        let mut k_damped = 0.0;
+        for j in 0..mode.pairs {
+            let closed = mode.state[j] != 0;
+            if closed {
+                k_closed += k[j];
+            }
+            if closed || !p.contact_gated_damping {
+                k_damped += k[j];
+            }
+        }
+        let law = match p.mesh_damping {
+            MeshDamping::Proportional => self.damping_per_stiffness * k_damped,
+            MeshDamping::Constant => self.c_mesh,
+            MeshDamping::Sqrt => 2.0 * p.mesh_damping_ratio * (k_damped * self.equivalent_mass).sqrt(),
+        };
+        let per_stiffness = if k_damped > 0.0 { law / k_damped } else { 0.0 };
+        let mut n = [0.0; MAX_PAIRS];
+        let mut force = 0.0;
+        for j in 0..mode.pairs {
+            let (f, rate) = match mode.state[j] {
+                1 => (bd[j].drive, bd[j].drive_rate),
+                -1 => (bd[j].coast, bd[j].coast_rate),
+                _ => (0.0, bd[j].drive_rate),
+            };
+            let damped = mode.state[j] != 0 || !p.contact_gated_damping;
+            n[j] = k[j] * f + if damped { per_stiffness * k[j] * rate } else { 0.0 };
+            force += n[j];
+        }
+        let deflection = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
+        let mut out = MeshState { stiffness: k_closed, damping: law, deflection, force, ..Default::default() };
+        if p.friction_coefficient > 0.0 {
+            let mu = p.friction_coefficient;
+            let load = force.abs();
+            let pairs = mode.pairs.max(1) as f64;
+            for j in 0..mode.pairs {
+                let share = match p.friction_split {
+                    FrictionSplit::Stiffness => n[j].abs(),
+                    FrictionSplit::Equal => load / pairs,
+                    FrictionSplit::Single => f64::from(j == 0) * load,
+                };
+                let f = -mu * share * mode.sign[j];
+                out.friction += f;
+                out.friction_moment_pinion += s[j] * f;
+                out.friction_moment_wheel -= (self.line_length - s[j]) * f;
+            }
+        }
+        out
+    }
+}

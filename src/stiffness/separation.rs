@@ -1,0 +1,444 @@
+//! No-load separations of the tooth pairs along the line of action (docs/real_gears.md §2-4).
+//!
+//! A pair's separation e is how far its flanks stand apart, along the line of action, when
+//! the gears sit at their nominal angles without load: e > 0 is a gap. It is the sum of a
+//! rigid part, which depends on which teeth mesh (pitch deviations; runout is added by the
+//! caller, as it depends on the gears' angles), and a flank part, which depends on where
+//! along the two flanks the contact is (tip and root relief, profile deviations).
+
+use super::geometry::PairGeometry;
+use crate::error::{GearError, Result, real};
+use crate::options::options;
+
+options! {
+    /// How a relief grows from its start to its end (docs/real_gears.md §3).
+    pub enum ReliefShape as "shape" {
+        /// Amount proportional to the distance from the start of the relief.
+        Linear = "linear",
+        /// Amount proportional to the square of that distance.
+        Parabolic = "parabolic",
+    }
+}
+
+/// Tip and root relief of one gear: amounts (m, along the profile normal = the line of
+/// action) and the lengths of the contact path they cover (m, along the line of action).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Modification {
+    pub tip_relief: f64,
+    pub tip_relief_length: f64,
+    pub root_relief: f64,
+    pub root_relief_length: f64,
+    pub shape: ReliefShape,
+}
+
+impl Modification {
+    pub const NONE: Modification = Modification {
+        tip_relief: 0.0,
+        tip_relief_length: 0.0,
+        root_relief: 0.0,
+        root_relief_length: 0.0,
+        shape: ReliefShape::Linear,
+    };
+
+    pub fn is_none(&self) -> bool {
+        self.tip_relief == 0.0 && self.root_relief == 0.0
+    }
+
+    /// Ranges of one gear's modification alone (amounts and lengths >= 0, a length for every
+    /// amount); `check_on` adds the ones that need the pair.
+    pub fn validate(&self) -> Result<()> {
+        let fields = [
+            ("tip_relief", self.tip_relief),
+            ("tip_relief_length", self.tip_relief_length),
+            ("root_relief", self.root_relief),
+            ("root_relief_length", self.root_relief_length),
+        ];
+        for (name, v) in fields {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(GearError::parameter(name, v, "a finite number >= 0 (m)"));
+            }
+        }
+        for (amount, name, length) in [
+            (self.tip_relief, "tip_relief_length", self.tip_relief_length),
+            (self.root_relief, "root_relief_length", self.root_relief_length),
+        ] {
+            if amount > 0.0 && length == 0.0 {
+                return Err(GearError::parameter(
+                    name,
+                    length,
+                    format!("> 0 (m) when the relief amount is {} m: a relief needs the length it covers", real(amount)),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Amounts far above any real relief (more than 5 % of the module, about 100 um on a
+    /// 2 mm module where 5-30 um is usual), most likely mm given for m.
+    pub fn implausible(&self, module: f64) -> Vec<String> {
+        let mut out = Vec::new();
+        for (name, v) in [("tip_relief", self.tip_relief), ("root_relief", self.root_relief)] {
+            if v > 0.05 * module {
+                out.push(format!(
+                    "{name} = {} m is more than 5 % of the module ({} m): relief amounts are micrometres (1e-6 m); was it given in mm?",
+                    real(v),
+                    real(module)
+                ));
+            }
+        }
+        out
+    }
+
+    /// The ranges that need the pair: tip and root relief together cover at most the path of
+    /// contact g_alpha (they would overlap otherwise).
+    pub fn check_on(&self, gear: &str, path: f64) -> Result<()> {
+        self.validate()?;
+        let total = self.tip_relief_length + self.root_relief_length;
+        if total > path * (1.0 + 1e-12) {
+            return Err(GearError::parameter(
+                "tip_relief_length + root_relief_length",
+                total,
+                format!(
+                    "at most the path of contact g_alpha = {} m of this pair ({gear}: relief lengths are measured along the line of action)",
+                    real(path)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Relief amount and its derivative at distance `x` (m) into the relieved stretch of
+    /// `length`, i.e. amount * clip(x / length, 0, 1)^n.
+    #[inline]
+    fn ramp(amount: f64, length: f64, x: f64, shape: ReliefShape) -> (f64, f64) {
+        if amount == 0.0 || x <= 0.0 {
+            return (0.0, 0.0);
+        }
+        if x >= length {
+            return (amount, 0.0);
+        }
+        let q = x / length;
+        match shape {
+            ReliefShape::Linear => (amount * q, amount / length),
+            ReliefShape::Parabolic => (amount * q * q, 2.0 * amount * q / length),
+        }
+    }
+}
+
+/// Per-tooth manufacturing deviations of one gear (docs/manufacturing_errors.md), in m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToothTable {
+    /// f_Halpha,k: profile slope deviation over the roll range, deviation f_H (s_hat - s_hat_P).
+    pub profile_slope: Vec<f64>,
+    /// f_falpha,k: peak-to-valley of the sinusoidal profile form deviation.
+    pub profile_form: Vec<f64>,
+    /// Phase of the form deviation (rad).
+    pub form_phase: Vec<f64>,
+    /// Cycles of the form deviation over the roll range.
+    pub form_cycles: f64,
+    /// P_k: cumulative pitch deviation of flank k along the reference circle (m).
+    pub pitch_position: Vec<f64>,
+    /// Eccentricity e_c (m, half the radial runout F_r) and its phase (rad).
+    pub runout: f64,
+    pub runout_phase: f64,
+}
+
+impl ToothTable {
+    /// Every array has one value per tooth and every value is finite.
+    pub fn check(&self, teeth: u32) -> Result<()> {
+        for (name, v) in [
+            ("profile_slope", &self.profile_slope),
+            ("profile_form", &self.profile_form),
+            ("form_phase", &self.form_phase),
+            ("pitch_position", &self.pitch_position),
+        ] {
+            if v.len() != teeth as usize {
+                return Err(GearError::count(name, v.len(), format!("one value per tooth ({teeth})")));
+            }
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(GearError::parameter(name, *x, "finite values (m or rad)"));
+            }
+        }
+        for (name, v) in [("form_cycles", self.form_cycles), ("runout", self.runout), ("runout_phase", self.runout_phase)] {
+            if !v.is_finite() {
+                return Err(GearError::parameter(name, v, "a finite number"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Profile deviation (+ = plus material, m) of tooth k at normalised roll position s_hat
+    /// (0 at the start of active profile, 1 at the tip) and its derivative in s_hat.
+    #[inline]
+    fn profile(&self, k: usize, s_hat: f64, pivot: f64) -> (f64, f64) {
+        let slope = self.profile_slope[k];
+        let form = 0.5 * self.profile_form[k];
+        let w = std::f64::consts::TAU * self.form_cycles;
+        let (sin, cos) = (w * s_hat + self.form_phase[k]).sin_cos();
+        (slope * (s_hat - pivot) + form * sin, slope + form * w * cos)
+    }
+}
+
+/// One gear's tooth surfaces: its modification and, if any, its deviations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearSurface {
+    pub modification: Modification,
+    pub errors: Option<ToothTable>,
+}
+
+impl GearSurface {
+    pub const IDEAL: GearSurface = GearSurface { modification: Modification::NONE, errors: None };
+
+    pub fn is_ideal(&self) -> bool {
+        self.modification.is_none() && self.errors.is_none()
+    }
+}
+
+/// The separations of every pair of a gear pair with modified or erroneous teeth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Separation {
+    pub pinion: GearSurface,
+    pub wheel: GearSurface,
+    /// Start and end of active contact, pitch point (m from N1) and the path g_alpha.
+    s_a: f64,
+    s_d: f64,
+    path: f64,
+    /// Pitch point in each gear's normalised roll position (the profile slope's pivot).
+    pivot_pinion: f64,
+    pivot_wheel: f64,
+    /// cos alpha_0: reference-circle arcs (pitch deviations) projected onto the line.
+    cos_pressure: f64,
+}
+
+impl Separation {
+    /// Checks both surfaces against the pair (relief lengths, array lengths) and builds the
+    /// separation; `None` for ideal teeth.
+    pub fn new(g: &PairGeometry, pinion: GearSurface, wheel: GearSurface) -> Result<Option<Separation>> {
+        let path = g.contact_end - g.contact_start;
+        pinion.modification.check_on("pinion", path)?;
+        wheel.modification.check_on("wheel", path)?;
+        if let Some(t) = &pinion.errors {
+            t.check(g.pinion.spec.teeth)?;
+        }
+        if let Some(t) = &wheel.errors {
+            t.check(g.wheel.spec.teeth)?;
+        }
+        if pinion.is_ideal() && wheel.is_ideal() {
+            return Ok(None);
+        }
+        let s_p = g.pitch_point();
+        Ok(Some(Separation {
+            pinion,
+            wheel,
+            s_a: g.contact_start,
+            s_d: g.contact_end,
+            path,
+            pivot_pinion: (s_p - g.contact_start) / path,
+            pivot_wheel: (g.contact_end - s_p) / path,
+            cos_pressure: g.pinion.spec.pressure_angle.cos(),
+        }))
+    }
+
+    /// Rigid part of the pair holding pinion tooth `tp` and wheel tooth `tw` (m): a pinion
+    /// flank ahead of its nominal place (P > 0: the pitch before it is long) stands behind,
+    /// a gap; a wheel flank so displaced comes towards the pinion flank.
+    #[inline]
+    pub fn rigid(&self, tp: usize, tw: usize) -> f64 {
+        let p = self.pinion.errors.as_ref().map_or(0.0, |t| t.pitch_position[tp]);
+        let w = self.wheel.errors.as_ref().map_or(0.0, |t| t.pitch_position[tw]);
+        self.cos_pressure * (p - w)
+    }
+
+    /// Runout of both gears at nominal pinion angle `theta` (rad) with ratio rho = Z1/Z2:
+    /// the separation common to every pair (m) and its derivative in theta (m/rad).
+    #[inline]
+    pub fn runout(&self, theta: f64, rho: f64) -> (f64, f64) {
+        let mut e = 0.0;
+        let mut de = 0.0;
+        for (table, angle, rate) in [(&self.pinion.errors, theta, 1.0), (&self.wheel.errors, rho * theta, rho)] {
+            if let Some(t) = table {
+                if t.runout != 0.0 {
+                    let (s, c) = (angle + t.runout_phase).sin_cos();
+                    e += t.runout * s;
+                    de += t.runout * c * rate;
+                }
+            }
+        }
+        (e, de)
+    }
+
+    /// Relief of both gears at contact position s (m from N1): the amount removed (m, a gap)
+    /// and its derivative in s.
+    #[inline]
+    pub fn relief(&self, s: f64) -> (f64, f64) {
+        let (p, w) = (&self.pinion.modification, &self.wheel.modification);
+        // pinion tip at s_D, pinion root (start of active profile) at s_A; the wheel's mirrored
+        let (a, da) = Modification::ramp(p.tip_relief, p.tip_relief_length, s - (self.s_d - p.tip_relief_length), p.shape);
+        let (b, db) = Modification::ramp(p.root_relief, p.root_relief_length, self.s_a + p.root_relief_length - s, p.shape);
+        let (c, dc) = Modification::ramp(w.tip_relief, w.tip_relief_length, self.s_a + w.tip_relief_length - s, w.shape);
+        let (d, dd) = Modification::ramp(w.root_relief, w.root_relief_length, s - (self.s_d - w.root_relief_length), w.shape);
+        (a + b + c + d, da - db - dc + dd)
+    }
+
+    /// Flank part of the drive-side separation (m) and its derivative in s, for pinion tooth
+    /// `tp` and wheel tooth `tw` in contact at s.
+    #[inline]
+    pub fn flank(&self, tp: usize, tw: usize, s: f64) -> (f64, f64) {
+        let (mut e, mut de) = self.relief(s);
+        let inv = 1.0 / self.path;
+        if let Some(t) = &self.pinion.errors {
+            let (d, dd) = t.profile(tp, (s - self.s_a) * inv, self.pivot_pinion);
+            e -= d;
+            de -= dd * inv;
+        }
+        if let Some(t) = &self.wheel.errors {
+            let (d, dd) = t.profile(tw, (self.s_d - s) * inv, self.pivot_wheel);
+            e -= d;
+            de += dd * inv;
+        }
+        (e, de)
+    }
+
+    /// Positions along the line of action (m from N1) where the separation has a kink: the
+    /// starts of the reliefs.
+    pub fn kinks(&self) -> Vec<f64> {
+        let (p, w) = (&self.pinion.modification, &self.wheel.modification);
+        let mut out = Vec::new();
+        if p.tip_relief > 0.0 {
+            out.push(self.s_d - p.tip_relief_length);
+        }
+        if p.root_relief > 0.0 {
+            out.push(self.s_a + p.root_relief_length);
+        }
+        if w.tip_relief > 0.0 {
+            out.push(self.s_a + w.tip_relief_length);
+        }
+        if w.root_relief > 0.0 {
+            out.push(self.s_d - w.root_relief_length);
+        }
+        out
+    }
+}
+
+/// Quasi-static deflection delta (m) of pairs with stiffnesses `k` (N/m) and separations `e`
+/// (m) under a force `force` (N): the root of sum k_i max(delta - e_i, 0) = force, found
+/// exactly by taking the pairs in order of separation (docs/real_gears.md §5). Infinite when
+/// no pair has stiffness.
+pub fn static_deflection(k: &[f64], e: &[f64], force: f64) -> f64 {
+    let mut order: Vec<usize> = (0..k.len()).filter(|&i| k[i] > 0.0).collect();
+    order.sort_by(|&a, &b| e[a].total_cmp(&e[b]));
+    let (mut ks, mut kes) = (0.0, 0.0);
+    for (m, &i) in order.iter().enumerate() {
+        ks += k[i];
+        kes += k[i] * e[i];
+        let delta = (force + kes) / ks;
+        match order.get(m + 1) {
+            Some(&next) if delta > e[next] => continue,
+            _ => return delta,
+        }
+    }
+    f64::INFINITY
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stiffness::geometry::GearSpec;
+
+    fn paper() -> PairGeometry {
+        PairGeometry::new(GearSpec::standard(25, 2e-3, 0.02, 0.01), GearSpec::standard(30, 2e-3, 0.02, 0.01)).unwrap()
+    }
+
+    fn relief(amount: f64, length: f64, shape: ReliefShape) -> Modification {
+        Modification { tip_relief: amount, tip_relief_length: length, shape, ..Modification::NONE }
+    }
+
+    #[test]
+    fn linear_long_relief_on_both_gears_sums_to_the_amount_in_the_double_zone() {
+        let g = paper();
+        let long = (g.contact_ratio - 1.0) * g.base_pitch;
+        let m = relief(3e-6, long, ReliefShape::Linear);
+        let sep = Separation::new(&g, GearSurface { modification: m, errors: None }, GearSurface { modification: m, errors: None })
+            .unwrap()
+            .unwrap();
+        // a pair near the start at s_A + x and its partner at s_A + x + p_b, near the end
+        for x in [0.1e-3, 1.0e-3, 3.0e-3] {
+            let s = g.contact_start + x;
+            let sum = sep.flank(0, 0, s).0 + sep.flank(0, 0, s + g.base_pitch).0;
+            assert!((sum - 3e-6).abs() < 1e-18, "{sum}");
+        }
+        // the single-contact zone is unrelieved
+        assert_eq!(sep.flank(0, 0, g.pitch_point()).0, 0.0);
+        // the full amount at both ends (to the round-off of s_A + L_a - s_A)
+        assert!((sep.relief(g.contact_start).0 - 3e-6).abs() < 1e-20);
+        assert!((sep.relief(g.contact_end).0 - 3e-6).abs() < 1e-20);
+    }
+
+    #[test]
+    fn derivative_matches_a_central_difference() {
+        let g = paper();
+        let m = Modification { root_relief: 1e-6, root_relief_length: 1e-3, ..relief(4e-6, 3e-3, ReliefShape::Parabolic) };
+        let table = ToothTable {
+            profile_slope: vec![2e-6; 25],
+            profile_form: vec![3e-6; 25],
+            form_phase: vec![0.3; 25],
+            form_cycles: 3.5,
+            pitch_position: vec![0.0; 25],
+            runout: 0.0,
+            runout_phase: 0.0,
+        };
+        let sep = Separation::new(&g, GearSurface { modification: m, errors: Some(table) }, GearSurface { modification: m, errors: None })
+            .unwrap()
+            .unwrap();
+        for frac in [0.05, 0.2, 0.5, 0.7, 0.95] {
+            let s = g.contact_start + frac * (g.contact_end - g.contact_start);
+            let h = 1e-7;
+            let fd = (sep.flank(3, 0, s + h).0 - sep.flank(3, 0, s - h).0) / (2.0 * h);
+            let d = sep.flank(3, 0, s).1;
+            assert!((fd - d).abs() < 1e-6 * d.abs().max(1e-3), "{frac}: {fd} vs {d}");
+        }
+    }
+
+    #[test]
+    fn static_deflection_by_sorting() {
+        // both pairs loaded: delta = (F + sum k e) / K
+        let d = static_deflection(&[2e8, 1e8], &[0.0, 1e-6], 1000.0);
+        assert!((d - (1000.0 + 100.0) / 3e8).abs() < 1e-20);
+        // the second pair stays open: delta = F / k1
+        let d = static_deflection(&[2e8, 1e8], &[0.0, 1e-5], 1000.0);
+        assert_eq!(d, 1000.0 / 2e8);
+        // no load: the smallest separation
+        assert_eq!(static_deflection(&[2e8, 1e8], &[3e-6, 1e-6], 0.0), 1e-6);
+        assert_eq!(static_deflection(&[0.0], &[0.0], 1.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn bad_modifications_are_named() {
+        let g = paper();
+        let path = g.contact_end - g.contact_start;
+        let bad = [
+            (relief(-1e-6, 1e-3, ReliefShape::Linear), "tip_relief"),
+            (relief(1e-6, 0.0, ReliefShape::Linear), "tip_relief_length"),
+            (relief(1e-6, 1.01 * path, ReliefShape::Linear), "tip_relief_length + root_relief_length"),
+            (relief(1e-6, f64::NAN, ReliefShape::Linear), "tip_relief_length"),
+        ];
+        for (m, name) in bad {
+            match Separation::new(&g, GearSurface { modification: m, errors: None }, GearSurface::IDEAL) {
+                Err(GearError::Parameter { name: n, .. }) => assert_eq!(n, name),
+                other => panic!("{other:?}"),
+            }
+        }
+        let short = ToothTable {
+            profile_slope: vec![0.0; 24],
+            profile_form: vec![0.0; 25],
+            form_phase: vec![0.0; 25],
+            form_cycles: 2.5,
+            pitch_position: vec![0.0; 25],
+            runout: 0.0,
+            runout_phase: 0.0,
+        };
+        let e = Separation::new(&g, GearSurface { modification: Modification::NONE, errors: Some(short) }, GearSurface::IDEAL);
+        assert!(matches!(e, Err(GearError::Parameter { name: "profile_slope", .. })));
+        assert!(Separation::new(&g, GearSurface::IDEAL, GearSurface::IDEAL).unwrap().is_none());
+    }
+}
