@@ -162,8 +162,8 @@ impl GearModel {
             let r = mode.rigid[j] + ec;
             let (flank, d_flank, relief, d_relief) = match &c.separation {
                 Some(sep) => {
-                    let (p, dp) = sep.flank(tp, tw, s);
-                    let (q, dq) = sep.relief(s);
+                    let (p, dp) = sep.flank_in(tp, tw, s, mode.relief[j]);
+                    let (q, dq) = sep.relief_in(s, mode.relief[j]);
                     (p, dp, q, dq)
                 }
                 None => (0.0, 0.0, 0.0, 0.0),
@@ -259,3 +259,4 @@ impl GearModel {
         out
     }
 }
+

@@ -34,6 +34,8 @@ pub struct Mode {
     /// pitch part of its separation (m).
     pub state: [i8; MAX_PAIRS],
     pub rigid: [f64; MAX_PAIRS],
+    /// Per-pair path only: the reliefs each pair slot lies in (`Separation::relief_mask`).
+    pub relief: [u8; MAX_PAIRS],
 }
 
 /// Mesh quantities at one instant.
@@ -124,6 +126,7 @@ impl GearModel {
             region,
             state: [region; MAX_PAIRS],
             rigid: [0.0; MAX_PAIRS],
+            relief: [0; MAX_PAIRS],
         };
         for j in 0..MAX_PAIRS {
             let s = self.contact_start + tau + j as f64 * self.base_pitch;
@@ -136,6 +139,7 @@ impl GearModel {
             if let Some(c) = &self.contact {
                 let (tp, tw) = self.teeth_of(n - j as i64);
                 mode.rigid[j] = c.rigid(tp, tw);
+                mode.relief[j] = c.separation.as_ref().map_or(0, |sep| sep.relief_mask(s));
             }
         }
         mode

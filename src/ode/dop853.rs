@@ -184,7 +184,7 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
         mut on_step: impl FnMut(&dyn Dense<N>),
         cancel: &dyn Fn() -> bool,
     ) -> Result<SegmentEnd<N>, OdeError> {
-        debug_assert!(n_events <= 4);
+        debug_assert!(n_events <= super::MAX_EVENTS);
         let mut t = t0;
         let mut y = y0;
         let mut fy = f.eval(t, &y);
@@ -192,8 +192,8 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
         if !all_finite(&fy) {
             return Err(OdeError::NotFinite { t });
         }
-        let mut g_old = [0.0; 4];
-        let mut g_new = [0.0; 4];
+        let mut g_old = [0.0; super::MAX_EVENTS];
+        let mut g_new = [0.0; super::MAX_EVENTS];
         events(t, &y, &mut g_old[..n_events]);
         if self.h <= 0.0 {
             self.h = self.initial_step(&mut f, t, &y, &fy, t1 - t0);

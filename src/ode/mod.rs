@@ -164,6 +164,9 @@ pub(crate) fn report_step<const N: usize>(
 /// sign test alone.
 const EVENT_SUBDIVISIONS: usize = 4;
 
+/// Most event functions one segment watches (two per tooth pair in contact, four pairs).
+pub const MAX_EVENTS: usize = 8;
+
 /// The earliest root of any event function that changes sign over the step (at its ends or
 /// between the interior check points), found by the Illinois variant of regula falsi on the
 /// dense output. A function whose start value is 0 (a restart on its surface) is not
@@ -180,7 +183,7 @@ pub(crate) fn first_event<const N: usize>(
     }
     let (t0, t1) = (dense.start(), dense.end());
     let mut times = [0.0; EVENT_SUBDIVISIONS + 1];
-    let mut values = [[0.0; 4]; EVENT_SUBDIVISIONS + 1];
+    let mut values = [[0.0; MAX_EVENTS]; EVENT_SUBDIVISIONS + 1];
     for k in 0..=EVENT_SUBDIVISIONS {
         times[k] = t0 + (t1 - t0) * k as f64 / EVENT_SUBDIVISIONS as f64;
     }
@@ -190,7 +193,7 @@ pub(crate) fn first_event<const N: usize>(
         events(times[k], &dense.eval(times[k]), &mut values[k][..n]);
     }
     let mut best: Option<(usize, f64)> = None;
-    let mut buf = [0.0; 4];
+    let mut buf = [0.0; MAX_EVENTS];
     for i in 0..n {
         let Some(k) = (0..EVENT_SUBDIVISIONS).find(|&k| {
             let (ga, gb) = (values[k][i], values[k + 1][i]);

@@ -304,8 +304,8 @@ impl<const N: usize> SegmentSolver<N> for Radau<N> {
         if self.h <= 0.0 {
             self.h = (1e-3 * (t1 - t0)).max(1e-9);
         }
-        let mut g_old = [0.0; 4];
-        let mut g_new = [0.0; 4];
+        let mut g_old = [0.0; super::MAX_EVENTS];
+        let mut g_new = [0.0; super::MAX_EVENTS];
         events(t, &y, &mut g_old[..n_events]);
         let mut lu: Option<(Lu<f64, N>, Lu<Complex<f64>, N>)> = None;
         let mut last: Option<RadauDense<N>> = None;

@@ -108,15 +108,11 @@ impl Modification {
     }
 
     /// Relief amount and its derivative at distance `x` (m) into the relieved stretch of
-    /// `length`, i.e. amount * clip(x / length, 0, 1)^n.
+    /// `length`: amount (x / length)^n. Not clipped: the caller decides whether the stretch
+    /// is reached (`Separation::relief_mask`), and its far end is always an end of the path of
+    /// contact, which a pair never passes.
     #[inline]
     fn ramp(amount: f64, length: f64, x: f64, shape: ReliefShape) -> (f64, f64) {
-        if amount == 0.0 || x <= 0.0 {
-            return (0.0, 0.0);
-        }
-        if x >= length {
-            return (amount, 0.0);
-        }
         let q = x / length;
         match shape {
             ReliefShape::Linear => (amount * q, amount / length),
@@ -267,24 +263,77 @@ impl Separation {
         (e, de)
     }
 
-    /// Relief of both gears at contact position s (m from N1): the amount removed (m, a gap)
-    /// and its derivative in s.
+    /// Which reliefs a contact at s (m from N1) lies in: bit 0 pinion tip, 1 pinion root, 2
+    /// wheel tip, 3 wheel root. A smooth stretch of the integration locks this mask at its
+    /// midpoint, as it locks the pairs in contact: evaluated at a stretch's ends, where a
+    /// relief starts, round-off would put the pair on either side of the kink, and the
+    /// integrator's error estimate would see a jump in the slope.
     #[inline]
-    pub fn relief(&self, s: f64) -> (f64, f64) {
+    pub fn relief_mask(&self, s: f64) -> u8 {
         let (p, w) = (&self.pinion.modification, &self.wheel.modification);
+        let mut mask = 0;
+        if p.tip_relief > 0.0 && s > self.s_d - p.tip_relief_length {
+            mask |= 1;
+        }
+        if p.root_relief > 0.0 && s < self.s_a + p.root_relief_length {
+            mask |= 2;
+        }
+        if w.tip_relief > 0.0 && s < self.s_a + w.tip_relief_length {
+            mask |= 4;
+        }
+        if w.root_relief > 0.0 && s > self.s_d - w.root_relief_length {
+            mask |= 8;
+        }
+        mask
+    }
+
+    /// Relief of both gears at contact position s (m from N1), for the reliefs in `mask`:
+    /// the amount removed (m, a gap) and its derivative in s.
+    #[inline]
+    pub fn relief_in(&self, s: f64, mask: u8) -> (f64, f64) {
+        let (p, w) = (&self.pinion.modification, &self.wheel.modification);
+        let (mut e, mut de) = (0.0, 0.0);
         // pinion tip at s_D, pinion root (start of active profile) at s_A; the wheel's mirrored
-        let (a, da) = Modification::ramp(p.tip_relief, p.tip_relief_length, s - (self.s_d - p.tip_relief_length), p.shape);
-        let (b, db) = Modification::ramp(p.root_relief, p.root_relief_length, self.s_a + p.root_relief_length - s, p.shape);
-        let (c, dc) = Modification::ramp(w.tip_relief, w.tip_relief_length, self.s_a + w.tip_relief_length - s, w.shape);
-        let (d, dd) = Modification::ramp(w.root_relief, w.root_relief_length, s - (self.s_d - w.root_relief_length), w.shape);
-        (a + b + c + d, da - db - dc + dd)
+        if mask & 1 != 0 {
+            let (a, da) = Modification::ramp(p.tip_relief, p.tip_relief_length, s - (self.s_d - p.tip_relief_length), p.shape);
+            e += a;
+            de += da;
+        }
+        if mask & 2 != 0 {
+            let (a, da) = Modification::ramp(p.root_relief, p.root_relief_length, self.s_a + p.root_relief_length - s, p.shape);
+            e += a;
+            de -= da;
+        }
+        if mask & 4 != 0 {
+            let (a, da) = Modification::ramp(w.tip_relief, w.tip_relief_length, self.s_a + w.tip_relief_length - s, w.shape);
+            e += a;
+            de -= da;
+        }
+        if mask & 8 != 0 {
+            let (a, da) = Modification::ramp(w.root_relief, w.root_relief_length, s - (self.s_d - w.root_relief_length), w.shape);
+            e += a;
+            de += da;
+        }
+        (e, de)
+    }
+
+    /// Relief of both gears at contact position s, clamped to the path of contact.
+    pub fn relief(&self, s: f64) -> (f64, f64) {
+        let s = s.clamp(self.s_a, self.s_d);
+        self.relief_in(s, self.relief_mask(s))
     }
 
     /// Flank part of the drive-side separation (m) and its derivative in s, for pinion tooth
-    /// `tp` and wheel tooth `tw` in contact at s.
-    #[inline]
+    /// `tp` and wheel tooth `tw` in contact at s (clamped to the path of contact).
     pub fn flank(&self, tp: usize, tw: usize, s: f64) -> (f64, f64) {
-        let (mut e, mut de) = self.relief(s);
+        let s = s.clamp(self.s_a, self.s_d);
+        self.flank_in(tp, tw, s, self.relief_mask(s))
+    }
+
+    /// `flank` with the reliefs of `mask` (`relief_mask`, locked by the caller).
+    #[inline]
+    pub fn flank_in(&self, tp: usize, tw: usize, s: f64, mask: u8) -> (f64, f64) {
+        let (mut e, mut de) = self.relief_in(s, mask);
         let inv = 1.0 / self.path;
         if let Some(t) = &self.pinion.errors {
             let (d, dd) = t.profile(tp, (s - self.s_a) * inv, self.pivot_pinion);
