@@ -200,18 +200,32 @@ class Separations:
         Pw = 0.0 if self.P_w is None else float(self.P_w[n_i % self.Z2])
         return self.cos_a0 * (Pp - Pw)
 
-    def relief(self, s):
-        """(relief of both gears at s, d/ds)."""
+    def reached(self, s):
+        """Per relief term, whether position s lies past its start."""
+        return tuple(sign * (s - start) / L > 0.0 for C, start, L, sign, n in self.relief_terms)
+
+    def relief(self, s, active=None):
+        """(relief of both gears at s, d/ds). ``active`` (from :meth:`reached` at a segment
+        midpoint) locks which reliefs are reached over the segment: at a segment end, where
+        a relief starts, it gives the limit from inside the segment (its slope included)."""
         r = rd_ = 0.0
-        for C, start, L, sign, n in self.relief_terms:
-            v, dv = _ramp(sign * (s - start) / L, n)
+        for k, (C, start, L, sign, n) in enumerate(self.relief_terms):
+            x = sign * (s - start) / L
+            if active is None:
+                v, dv = _ramp(x, n)
+            elif not active[k]:
+                v, dv = 0.0, 0.0
+            elif x >= 1.0:
+                v, dv = 1.0, 0.0
+            else:
+                v, dv = (x, 1.0) if n == 1 else (x * x, 2.0 * x)
             r += C * v
             rd_ += C * dv * sign / L
         return r, rd_
 
-    def flank(self, s, tp, tw):
+    def flank(self, s, tp, tw, active=None):
         """(p_i, dp_i/ds, p^c_i, dp^c_i/ds) at contact position s, pinion tooth tp, wheel tooth tw."""
-        r, dr = self.relief(s)
+        r, dr = self.relief(s, active)
         p, dp = r, dr
         for name, sign, sP_hat, slope, form, phase, nc in self.profiles:
             k = tp if name == "pinion" else tw
@@ -327,6 +341,7 @@ class Slot:
     tp: int
     tw: int
     r: float               # rigid part r_i
+    active: tuple = None   # per relief term: reached at the segment midpoint (real_gears.md §2.4)
 
 
 def breakpoint_fractions(p, sep):
@@ -364,7 +379,7 @@ def slots_at(t, p, sep, curves):
     for off, curve, sgn, tp, tw in rd.mode_at(t, p, curves):
         n_i = round((p.sA - off) / p.pb)
         assert tp == n_i % p.Z1 and tw == n_i % p.Z2
-        out.append(Slot(n_i, off, curve, sgn, tp, tw, sep.rigid(n_i)))
+        out.append(Slot(n_i, off, curve, sgn, tp, tw, sep.rigid(n_i), sep.reached(off + p.V * t)))
     return out
 
 
@@ -378,7 +393,7 @@ def boundaries(p, sep, sl, t, z):
     u = _u(p, z)
     s = sl.offset + p.V * t
     ec, _ = sep.common(t)
-    pi, _, pc, _ = sep.flank(s, sl.tp, sl.tw)
+    pi, _, pc, _ = sep.flank(s, sl.tp, sl.tw, sl.active)
     return u - ec - sl.r - pi - p.b, u - ec - sl.r + pc + p.b
 
 
@@ -414,7 +429,7 @@ def make_rhs(p, sep, slots, states, diag=False):
     cK = p.cm / p.Kbar if p.Kbar > 0 else 0.0
     cm, two_zeta, me = p.cm, 2.0 * p.zeta, p.me
     gated = p.gated
-    pairs = tuple((sl.offset, sl.curve, sl.sgn, sl.tp, sl.tw, sl.r, states[sl.n]) for sl in slots)
+    pairs = tuple((sl.offset, sl.curve, sl.sgn, sl.tp, sl.tw, sl.r, states[sl.n], sl.active) for sl in slots)
     npairs = len(pairs)
     common, flank = sep.common, sep.flank
     sqrt = math.sqrt
@@ -428,11 +443,11 @@ def make_rhs(p, sep, slots, states, diag=False):
         ks, ss, fs, rates, acts = [], [], [], [], []
         Kc = 0.0          # stiffness of the closed pairs
         Kd = 0.0          # stiffness the damping acts on
-        for off, curve, _, tp, tw, r, st in pairs:
+        for off, curve, _, tp, tw, r, st, reached in pairs:
             s = off + V * t
             sc = max(sA, min(s, sD))
             k = float(curve(sc))
-            pi, dpi, pc, dpc = flank(s, tp, tw)
+            pi, dpi, pc, dpc = flank(s, tp, tw, reached)
             if st == DRIVE:
                 f = u - ec - r - pi - b
             elif st == BACK:

@@ -127,7 +127,7 @@ CASES = {
     # (c) 10 um: the entering pair stands open while the other carries the load
     "c_relief10": lambda: (_both(_long(10e-6)), {}, 0.006),
     # (d) single pitch deviations of +-3 um, b = 0: a pair whose drive flank opens has an open
-    # zone of no width and passes into back contact at once (gearsim: xfail, see ZERO_WIDTH)
+    # zone of no width and passes into back contact at once
     "d_pitch": lambda: (_pitch_errors(amplitude=3e-6), {}, 0.006),
     # (d, b > 0) +-2.5 um with a 2 um half backlash: pairs open on the drive side
     "d_pitch_backlash": lambda: (_pitch_errors(amplitude=2.5e-6), {"backlash": 2e-6}, 0.006),
@@ -137,7 +137,6 @@ CASES = {
     "d_profile_runout": lambda: (_profile_runout(), {"backlash": 3e-6}, 0.005),
     # (e) 20 um half backlash, 2 um TE at the 12th mesh harmonic (near the mesh mode): every
     # pair has the same boundaries, so they lose and regain contact simultaneously
-    # (gearsim: xfail, see SIMULTANEOUS)
     "e_backlash": lambda: (_paper(transmission_error=((2e-6, 12, 0.0),)), {"backlash": 20e-6}, 0.003),
     # (e) the same with 3 um long relief: the pairs' boundaries differ; contact is lost
     "e_backlash_relief": lambda: (_both(_long(3e-6), transmission_error=((2e-6, 12, 0.0),)),
@@ -157,18 +156,8 @@ CASES = {
 }
 
 
-# Where gearsim disagrees with docs/real_gears.md (reference-free reproductions below).
-SIMULTANEOUS = ("after a contact event gearsim does not re-read the boundaries at the restart "
-                "instant: a second pair crossing at the same instant (same boundaries: a TE or "
-                "runout only), or the pair's other boundary when the open zone has no width "
-                "(b = 0, no relief) or a negative one (plus material), is left in its old state "
-                "(a drive pair in tension, an open pair with overlapping flanks)")
-XFAIL = {"d_pitch": SIMULTANEOUS, "e_backlash": SIMULTANEOUS}
 
 
-def _params_with_xfail():
-    return [pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=XFAIL[c]))
-            if c in XFAIL else c for c in CASES]
 
 
 _cache = {}
@@ -206,7 +195,7 @@ def _ratios(a, b, names):
 MESH = ("mesh_force", "friction_force", "mesh_deflection", "mesh_stiffness")
 
 
-@pytest.mark.parametrize("case", _params_with_xfail())
+@pytest.mark.parametrize("case", list(CASES))
 def test_contact_matches_reference(case):
     r, ref, t_gs = _run(case)
     np.testing.assert_array_equal(r.t, np.arange(r.t.size) / r.fs)
@@ -224,7 +213,7 @@ def test_contact_matches_reference(case):
     assert not bad, f"{case}: above {TOL:g} of the range: {bad}"
 
 
-@pytest.mark.parametrize("case", _params_with_xfail())
+@pytest.mark.parametrize("case", list(CASES))
 def test_contact_flags_and_counts(case):
     """contact_lost / back_contact, the event count and the segment count (§2.3, §2.4)."""
     r, ref, _ = _run(case)
@@ -291,7 +280,7 @@ def state_violations(r, tol=1e-11):
     return bad
 
 
-@pytest.mark.parametrize("case", [c for c in CASES if c not in XFAIL])
+@pytest.mark.parametrize("case", list(CASES))
 def test_contact_states_consistent_in_gearsim_record(case):
     r, _, _ = _run(case)
     assert not state_violations(r)
@@ -336,7 +325,6 @@ def _window_stiffness(system, t):
         j += 1
 
 
-@pytest.mark.xfail(strict=True, reason=SIMULTANEOUS)
 @pytest.mark.parametrize("backlash", [0.0, 20e-6])
 def test_contact_common_separation_moves_all_pairs_together(backlash):
     """Minimal reproduction, no reference needed. An imposed TE only: every pair has the same
@@ -366,8 +354,6 @@ def test_contact_common_separation_moves_all_pairs_together(backlash):
         assert np.all(together), t[~together][:5]
 
 
-@pytest.mark.xfail(strict=True, reason="Response.back_contact stays False when a pair enters contact "
-                                       "on its back flank (state from its boundaries at entry)")
 def test_contact_back_contact_flag_at_entry():
     """Minimal reproduction. Pinion tooth 2 lags by 8 um (cumulative pitch), b = 1 um: the pair
     holding it enters at t = 2 ms with the back boundary u - r + b < 0, so it touches on its
@@ -393,7 +379,6 @@ def test_contact_back_contact_flag_at_entry():
     assert r.back_contact
 
 
-@pytest.mark.xfail(strict=True, reason=SIMULTANEOUS)
 def test_contact_overlapping_zones():
     """Minimal reproduction, reference-free. Plus material beyond 2 b + relief (b = 0 here,
     profile deviations of a few um) makes a pair's open zone negative: the back boundary

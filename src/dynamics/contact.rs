@@ -188,16 +188,32 @@ impl GearModel {
         }
     }
 
-    /// Contact state of pair slot j from its boundaries at (t, z): drive, back side or open.
-    pub fn classify_pair(&self, t: f64, z: &State, mode: &Mode, j: usize) -> i8 {
-        let mut g = [0.0; 2 * MAX_PAIRS];
-        self.pair_gaps(t, z, mode, &mut g);
-        if g[2 * j] > 0.0 {
-            1
-        } else if g[2 * j + 1] < 0.0 {
-            -1
-        } else {
-            0
+    /// Contact state of every pair slot from its boundaries at (t, z): drive while the drive
+    /// boundary is positive, back side while the back boundary is negative, open between.
+    /// A boundary within round-off of 0 (the integration restarts on it after an event, or a
+    /// pair enters exactly touching) is decided by its rate: the side it is moving to. This is
+    /// how a pair whose drive side opens goes straight into back contact when its open zone
+    /// has no width, and how pairs whose boundaries cross at the same instant (an imposed
+    /// transmission error moves every pair alike) all switch together (docs/real_gears.md §2.3).
+    pub fn classify_pairs(&self, t: f64, z: &State, mode: &mut Mode) {
+        let Some(c) = &self.contact else { return };
+        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_PAIRS];
+        self.boundaries(c, t, z, mode, &mut bd);
+        // an event is located to a few ulps of t; the boundary there is its rate times that
+        let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
+        let rate = bd[..mode.pairs].iter().map(|b| b.drive_rate.abs().max(b.coast_rate.abs())).fold(0.0, f64::max);
+        let tol = 1e-12 * (u.abs() + self.p.backlash) + 64.0 * f64::EPSILON * t.abs() * rate;
+        for j in 0..mode.pairs {
+            let b = &bd[j];
+            let drive = b.drive > tol || (b.drive.abs() <= tol && b.drive_rate > 0.0);
+            let coast = b.coast < -tol || (b.coast.abs() <= tol && b.coast_rate < 0.0);
+            mode.state[j] = if drive {
+                1
+            } else if coast {
+                -1
+            } else {
+                0
+            };
         }
     }
 

@@ -408,16 +408,15 @@ fn settle(state: i8, g: &mut [f64]) {
 /// state; a pair entering contact takes the state its boundaries give at (t, z), so a
 /// relieved or separated pair can enter open (docs/real_gears.md §2).
 fn carry_states(model: &GearModel, mode: &mut Mode, previous: Option<&Mode>, t: f64, z: &State) {
+    let mut fresh = *mode;
+    model.classify_pairs(t, z, &mut fresh);
     for j in 0..mode.pairs {
         let count = mode.n - j as i64;
         let kept = previous.and_then(|p| {
             let slot = p.n - count;
             (slot >= 0 && (slot as usize) < p.pairs).then(|| p.state[slot as usize])
         });
-        mode.state[j] = match kept {
-            Some(s) => s,
-            None => model.classify_pair(t, z, mode, j),
-        };
+        mode.state[j] = kept.unwrap_or(fresh.state[j]);
     }
 }
 
@@ -520,8 +519,9 @@ fn run<S: SegmentSolver<16>>(
         let mut mode = model.mode_at(0.5 * (t + tb), region);
         if per_pair {
             carry_states(model, &mut mode, previous.as_ref(), t, &z);
-            let lost = mode.state[..mode.pairs].iter().all(|&s| s == 0);
-            rec.contact_lost |= lost;
+            let states = &mode.state[..mode.pairs];
+            rec.contact_lost |= states.iter().all(|&s| s == 0);
+            rec.back_contact |= states.iter().any(|&s| s == -1);
         }
         rec.segments += 1;
         let kind = (idx + fractions.len() - 1) % fractions.len();
@@ -588,14 +588,24 @@ fn run<S: SegmentSolver<16>>(
             match end.event {
                 None => break,
                 Some(i) => {
-                    rec.events += 1;
                     if per_pair {
                         let j = i / 2;
-                        mode.state[j] = switch(mode.state[j], i % 2);
+                        let before = mode.state;
+                        model.classify_pairs(t, &z, &mut mode);
+                        if mode.state[j] == before[j] {
+                            // a crossing was located: the pair switches even if its rate
+                            // there is too small to tell
+                            mode.state[j] = switch(before[j], i % 2);
+                        }
+                        // one event per boundary crossed: pairs switching together count
+                        // each, drive to back (through a gap of no width) counts two
+                        let crossed: u64 = (0..mode.pairs).map(|k| (mode.state[k] - before[k]).unsigned_abs() as u64).sum();
+                        rec.events += crossed.max(1);
                         let states = &mode.state[..mode.pairs];
                         rec.contact_lost |= states.iter().all(|&s| s == 0);
                         rec.back_contact |= states.iter().any(|&s| s == -1);
                     } else {
+                        rec.events += 1;
                         region = switch(region, i);
                         rec.contact_lost |= region != 1;
                         rec.back_contact |= region == -1;

@@ -23,6 +23,7 @@ below the paper's.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from functools import cache
 from typing import Any
 
@@ -96,6 +97,14 @@ def _disc(gear: Gear, rho: float) -> tuple[float, float]:
     return mass, mass * (r * r + rb * rb) / 2.0
 
 
+def _blanks(pair: GearPair) -> GearPair:
+    """The pair without tooth modifications or deviations: micrometres of relief or error do
+    not change a gear's mass, so the paper's pair with relief keeps the paper's masses."""
+    if pair.pinion.is_ideal and pair.wheel.is_ideal:
+        return pair
+    return GearPair(replace(pair.pinion, modification=None, errors=None), replace(pair.wheel, modification=None, errors=None))
+
+
 def resolve_masses(pair: GearPair, density: float, given: dict[str, Any]) -> tuple[dict[str, Any], dict[str, str]]:
     """The four values of :data:`MASS_FIELDS` and where each comes from.
 
@@ -119,7 +128,7 @@ def resolve_masses(pair: GearPair, density: float, given: dict[str, Any]) -> tup
     sources = dict.fromkeys(MASS_FIELDS, "given")
     if not missing:
         return values, sources
-    if rho == STEEL_DENSITY and pair == _paper_pair():
+    if rho == STEEL_DENSITY and _blanks(pair) == _paper_pair():
         derived, source = dict(PAPER_MASSES), "paper"
     else:
         (mp, jp), (mg, jg) = _disc(pair.pinion, rho), _disc(pair.wheel, rho)
