@@ -100,7 +100,7 @@ def _disc(gear: Gear, rho: float) -> tuple[float, float]:
 def _blanks(pair: GearPair) -> GearPair:
     """The pair without tooth modifications or deviations: micrometres of relief or error do
     not change a gear's mass, so the paper's pair with relief keeps the paper's masses."""
-    if pair.pinion.is_ideal and pair.wheel.is_ideal:
+    if all(g.modification is None and g.errors is None for g in (pair.pinion, pair.wheel)):
         return pair
     return GearPair(replace(pair.pinion, modification=None, errors=None), replace(pair.wheel, modification=None, errors=None))
 
