@@ -26,6 +26,9 @@ __all__ = [
     "crack_geometry",
     "gear_geometry",
     "iso6336",
+    "iso1328",
+    "check_tooth_errors",
+    "tooth_error_table",
     "mesh_stiffness",
     "pair_geometry",
     "pair_stiffness",
@@ -265,3 +268,26 @@ def cwt(
     morse: tuple[float, float] | None = None,
 ) -> npt.NDArray[np.complex128] | npt.NDArray[np.complex64]: ...
 def istransform(values: npt.NDArray[np.complex128], n: int) -> npt.NDArray[np.float64]: ...
+
+# Read-only members of gearsim.ToothErrors (a frozen dataclass).
+class _ToothErrorsLike(Protocol):
+    @property
+    def profile_slope(self) -> float | tuple[float, ...]: ...
+    @property
+    def profile_form(self) -> float | tuple[float, ...]: ...
+    @property
+    def single_pitch(self) -> float | tuple[float, ...]: ...
+    @property
+    def runout(self) -> float | tuple[float, float]: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def grade(self) -> int | None: ...
+    @property
+    def rounded(self) -> bool: ...
+
+def iso1328(teeth: int, module: float, face_width: float, grade: int, helix_angle: float, rounded: bool) -> dict[str, Any]: ...
+def check_tooth_errors(errors: _ToothErrorsLike) -> None: ...  # raises on a bad range
+def tooth_error_table(
+    errors: _ToothErrorsLike, teeth: int, module: float, face_width: float, gear_index: int
+) -> dict[str, Any]: ...  # arrays (m, rad), floats, and tolerances: dict or None

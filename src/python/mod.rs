@@ -22,7 +22,7 @@ mod _core {
     #[pymodule_export]
     use super::dynamics::{check_case, check_system, pair_stiffness_curve, simulate, simulate_many};
     #[pymodule_export]
-    use super::stiffness::{check_crack, check_gear, crack_geometry, gear_geometry, iso6336, mesh_stiffness, pair_geometry, pair_stiffness};
+    use super::stiffness::{check_crack, check_gear, check_tooth_errors, crack_geometry, gear_geometry, iso1328, iso6336, mesh_stiffness, pair_geometry, pair_stiffness, tooth_error_table};
 
     #[allow(non_upper_case_globals)]
     #[pymodule_export]

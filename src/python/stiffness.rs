@@ -183,3 +183,147 @@ pub fn check_crack(py: Python<'_>, crack: PyCrack, pinion: Option<PyGear>, wheel
     };
     crack.spec_on(teeth).and_then(|c| c.validate()).map_err(|e| to_py(py, e))
 }
+
+// ---- ISO 1328-1:2013 tolerances and per-tooth manufacturing errors ------------------------
+// Read from the Python `ToothErrors` dataclass by attribute; the kernel (stiffness::draws,
+// stiffness::iso1328) owns every range and message (docs/manufacturing_errors.md).
+
+use crate::stiffness::draws::{self, Amplitude, Runout, ToothErrors};
+use crate::stiffness::iso1328::{Iso1328, tolerances as iso1328_tolerances};
+
+/// An amplitude as the dataclass stores it: a float, or a tuple of per-tooth floats.
+#[derive(FromPyObject)]
+enum PyAmplitude {
+    Tolerance(f64),
+    Values(Vec<f64>),
+}
+
+impl From<PyAmplitude> for Amplitude {
+    fn from(a: PyAmplitude) -> Self {
+        match a {
+            PyAmplitude::Tolerance(t) => Amplitude::Tolerance(t),
+            PyAmplitude::Values(v) => Amplitude::Values(v),
+        }
+    }
+}
+
+/// The runout: a float, or a (runout, phase) pair.
+#[derive(FromPyObject)]
+enum PyRunout {
+    Tolerance(f64),
+    Exact((f64, f64)),
+}
+
+#[derive(FromPyObject)]
+pub struct PyToothErrors<'py> {
+    #[pyo3(attribute)]
+    profile_slope: PyAmplitude,
+    #[pyo3(attribute)]
+    profile_form: PyAmplitude,
+    #[pyo3(attribute)]
+    single_pitch: PyAmplitude,
+    #[pyo3(attribute)]
+    runout: PyRunout,
+    // any Python int: one too large even for i128 still gets the kernel's seed message
+    #[pyo3(attribute)]
+    seed: Bound<'py, PyAny>,
+    #[pyo3(attribute)]
+    grade: Option<i64>,
+    #[pyo3(attribute)]
+    rounded: bool,
+}
+
+impl PyToothErrors<'_> {
+    fn spec(self) -> Result<ToothErrors, GearError> {
+        let seed = match self.seed.extract::<i128>() {
+            Ok(s) => s,
+            Err(_) => {
+                let shown = self.seed.str().map(|s| s.to_string()).unwrap_or_else(|_| "?".into());
+                return Err(GearError::count("seed", shown, draws::SEED_RANGE));
+            }
+        };
+        let runout = match self.runout {
+            PyRunout::Tolerance(t) => Runout::Tolerance(t),
+            PyRunout::Exact((runout, phase)) => Runout::Exact { runout, phase },
+        };
+        let amplitudes = [self.profile_slope.into(), self.profile_form.into(), self.single_pitch.into()];
+        ToothErrors::new(amplitudes, runout, self.grade, self.rounded, seed)
+    }
+}
+
+fn tolerances_dict<'py>(py: Python<'py>, t: &Iso1328) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("grade", t.grade)?;
+    for (k, v) in [
+        ("reference_diameter", t.reference_diameter),
+        ("single_pitch", t.single_pitch),
+        ("total_pitch", t.total_pitch),
+        ("profile_slope", t.profile_slope),
+        ("profile_form", t.profile_form),
+        ("total_profile", t.total_profile),
+        ("runout", t.runout),
+        ("helix_slope", t.helix_slope),
+        ("helix_form", t.helix_form),
+    ] {
+        d.set_item(k, v)?;
+    }
+    d.set_item("rounded", t.rounded)?;
+    Ok(d)
+}
+
+/// ISO 1328-1:2013 tolerances (m) of a gear (teeth, normal module and face width in m, helix
+/// angle in rad) in class `grade`, rounded per clause 5.2.3 unless `rounded` is false.
+#[pyfunction]
+pub fn iso1328<'py>(
+    py: Python<'py>,
+    teeth: i64,
+    module: f64,
+    face_width: f64,
+    grade: i64,
+    helix_angle: f64,
+    rounded: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let t = iso1328_tolerances(teeth, module, face_width, helix_angle, grade, rounded).map_err(|e| to_py(py, e))?;
+    tolerances_dict(py, &t)
+}
+
+/// Checks a `ToothErrors`' ranges (per-tooth lengths need the gear: `tooth_error_table`).
+#[pyfunction]
+pub fn check_tooth_errors(py: Python<'_>, errors: PyToothErrors<'_>) -> PyResult<()> {
+    errors.spec().map(|_| ()).map_err(|e| to_py(py, e))
+}
+
+/// The per-tooth errors (m, rad) of a gear of `teeth` teeth, `module` and `face_width` (m),
+/// `gear_index` its place in the pair (0 pinion, 1 wheel).
+#[pyfunction]
+pub fn tooth_error_table<'py>(
+    py: Python<'py>,
+    errors: PyToothErrors<'py>,
+    teeth: i64,
+    module: f64,
+    face_width: f64,
+    gear_index: i64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let run = || -> Result<draws::ErrorTable, GearError> {
+        errors.spec()?.table(teeth, module, face_width, draws::check_gear_index(gear_index)?)
+    };
+    let t = run().map_err(|e| to_py(py, e))?;
+    let d = PyDict::new(py);
+    for (k, v) in [
+        ("profile_slope", t.profile_slope),
+        ("profile_form", t.profile_form),
+        ("form_phase", t.form_phase),
+        ("single_pitch", t.single_pitch),
+        ("pitch_position", t.pitch_position),
+    ] {
+        d.set_item(k, v.into_pyarray(py))?;
+    }
+    for (k, v) in [("form_cycles", t.form_cycles), ("runout", t.runout), ("runout_phase", t.runout_phase)] {
+        d.set_item(k, v)?;
+    }
+    match &t.tolerances {
+        Some(tol) => d.set_item("tolerances", tolerances_dict(py, tol)?)?,
+        None => d.set_item("tolerances", py.None())?,
+    }
+    Ok(d)
+}
