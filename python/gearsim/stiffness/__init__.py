@@ -1,5 +1,6 @@
 """Mesh stiffness of a spur pair: gear geometry, the tooth-root crack, the potential-energy
-mesh stiffness and the ISO 6336-1 estimate (Rust kernels in ``src/stiffness``)."""
+mesh stiffness, the ISO 6336-1 estimate, and manufacturing errors with the ISO 1328-1
+tolerances (Rust kernels in ``src/stiffness``)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ from .crack import Crack, CrackGeometry
 from .geometry import Gear, GearPair
 from .iso6336 import Iso6336Stiffness, iso6336_stiffness
 from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
+from .tooth_errors import ErrorTable, Iso1328Tolerances, ToothErrors, iso1328_tolerances
 
 __all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
-           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness"]
+           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothErrors", "ErrorTable", "Iso1328Tolerances",
+           "iso1328_tolerances"]
