@@ -91,7 +91,7 @@ def test_subpackages_mirror_the_rust_domains():
     for domain in ("stiffness", "dynamics", "signal"):
         assert (PACKAGE / domain / "__init__.py").is_file()
         assert (PACKAGE.parents[1] / "src" / domain).is_dir()
-    for module in ("stiffness.geometry", "stiffness.crack", "stiffness.mesh", "stiffness.iso6336",
+    for module in ("stiffness.geometry", "stiffness.crack", "stiffness.mesh", "stiffness.iso6336", "stiffness.tooth_errors",
                    "dynamics.system", "dynamics.curve", "dynamics.simulation", "dynamics.response", "dynamics.batch",
                    "signal.spectral", "signal.synchronous", "signal.condition", "signal.timefrequency", "signal.wavelet",
                    "signal.peaks", "signal.measurement", "sweep.cases", "sweep.backends", "sweep.store",

@@ -203,7 +203,7 @@ pub fn ln(x: f64) -> f64 {
     // ln m = 2 atanh(s), s = (m - 1)/(m + 1), |s| <= 0.1716; m - 1 is exact (Sterbenz)
     let s = dd_div((m - 1.0, 0.0), two_sum(m, 1.0));
     let s2 = dd_mul(s, s);
-    // sum of s^2n / (2n + 1): s^2 <= 0.0295, so 22 terms reach 2^-106
+    // sum of s^2n / (2n + 1) for n = 0..=22: s^2 <= 0.0295, so the first term left out is below 2^-106
     let term = |n: u32| dd_div((1.0, 0.0), ((2 * n + 1) as f64, 0.0));
     let mut series = term(22);
     for n in (0..22).rev() {
@@ -270,8 +270,8 @@ mod tests {
         let slack = x * 2.0 / std::f64::consts::PI.sqrt() * (-x * x).exp() * TWO_POW_M53 + 4.0 * TWO_POW_M53 * PHI_MINUS_3;
         assert!((PHI_MINUS_3 - 0.5 * libm::erfc(x)).abs() <= slack);
         for k in 0..2_000u64 {
-            let p = (((random_bits(9, 0, 0, k) >> 11) & LOW52) as f64 + 0.5) * TWO_POW_M53;
-            let p = if k % 2 == 0 { p } else { p.powi(8) }; // down to 1e-250: the far tail
+            // random p over (0, 1/2), and p from 1/2 down to 1e-250 (the far tail, r > 5)
+            let p = if k % 2 == 0 { (((random_bits(9, 0, 0, k) >> 11) & LOW52) as f64 + 0.5) * TWO_POW_M53 } else { 0.5 * 10f64.powf(-0.125 * k as f64) };
             let z = lower_quantile(p);
             let back = 0.5 * libm::erfc(-z / SQRT_2);
             // AS241 gives z to ~1e-16 relative and -z/sqrt(2) rounds once; in the tail Phi turns
