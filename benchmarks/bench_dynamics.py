@@ -46,7 +46,7 @@ import numpy as np  # after the thread settings, on purpose
 REPO = Path(__file__).resolve().parents[1]
 DURATION, RTOL, SKIP = 1.0, 1e-8, 0.010     # s, -, s (start-up excluded from agreement)
 SCALE = np.r_[[1e-3] * 4, [1e-5] * 4, [1.0] * 4, [1e-2] * 4]   # atol = RTOL * SCALE
-TARGETS = {"scipy_speedup": 300.0, "numbalsoda_speedup": 1.0, "gearsim_s": 0.05}
+TARGETS = {"scipy_speedup": 300.0, "numbalsoda_speedup": 1.0, "gearsim_s": 0.05, "real_gears_ratio": 1.5}
 SIGNALS = {"y_p": ("states", 5), "theta_p": ("states", 1), "y_p_acc": ("accelerations", 5)}
 
 
@@ -66,6 +66,38 @@ def run_gearsim(repeats):
         times.append(time.perf_counter() - t0)
     return {"version": gearsim.__version__, "build_profile": profile, "times_s": times,
             "time_s": statistics.median(times), "method": r.method, "stats": dict(r.stats)}, r
+
+
+def run_real_gears(repeats, ideal_s):
+    """Per-pair contact against the ideal pair, per simulated second: tip relief, ISO 1328
+    grade 6 deviations on both gears with tip relief (the issue's target: at most 1.5 x the
+    ideal pair's time), an imposed transmission error."""
+    import gearsim
+    pair = gearsim.GearPair.paper()
+    relief = gearsim.ToothModification.long(pair, 3e-6)
+    body = dict(module=2e-3, face_width=20e-3, bore_radius=10e-3)
+
+    def pair_with(**kw):
+        return gearsim.GearPair(gearsim.Gear(25, **body, **kw), gearsim.Gear(30, **body, **kw))
+    cases = {"3 um long tip relief": gearsim.System.paper(pair=pair_with(modification=relief))}
+    if hasattr(gearsim, "ToothErrors"):
+        errors = gearsim.ToothErrors.iso1328(6, seed=0)
+        cases["ISO 1328 grade 6 + relief"] = gearsim.System.paper(pair=pair_with(modification=relief, errors=errors))
+    cases["imposed TE 0.5 um"] = gearsim.System.paper(transmission_error=((0.5e-6, 1, 0.0),))
+    out = {}
+    print(f"\nReal gears (per-pair contact), {DURATION:g} simulated s, rtol {RTOL:g}")
+    print(f"{'case':<30}{'time per sim. s':>16}{'x ideal':>9}{'events':>9}")
+    for name, system in cases.items():
+        gearsim.simulate(system, duration=0.01, rtol=RTOL)
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            r = gearsim.simulate(system, duration=DURATION, rtol=RTOL)
+            times.append(time.perf_counter() - t0)
+        t = statistics.median(times)
+        out[name] = {"time_s": t, "ratio_to_ideal": t / ideal_s, "stats": r.stats}
+        print(f"{name:<30}{t:>14.4f} s{t / ideal_s:>8.2f}x{r.stats['events']:>9}")
+    return out
 
 
 def curve_table(system):
@@ -316,6 +348,11 @@ def main(argv=None):
         if name in peers:
             checks.append((f"vs {name}", f">= {TARGETS[key]:g}x faster",
                            peers[name]["ratio_to_gearsim"] >= TARGETS[key]))
+    real = run_real_gears(3 if args.quick else 5, tg)
+    grade = real.get("ISO 1328 grade 6 + relief")
+    if grade is not None:
+        checks.append(("ISO grade 6 + relief vs ideal", f"<= {TARGETS['real_gears_ratio']:g}x",
+                       grade["ratio_to_ideal"] <= TARGETS["real_gears_ratio"]))
     print("\nTargets (one core; printed, not asserted)")
     for what, target, ok in checks:
         print(f"  {what:<34}{target:<16}{'met' if ok else 'NOT met'}")
@@ -331,7 +368,7 @@ def main(argv=None):
         print("(gearsim debug build: times are not representative)")
 
     if args.json:
-        summary = {"gearsim": gs, "targets": TARGETS, "peer_duration_s": peer_duration,
+        summary = {"gearsim": gs, "real_gears": real, "targets": TARGETS, "peer_duration_s": peer_duration,
                    "peers": {k: {q: v for q, v in res.items()
                                  if q not in ("states", "accelerations")}
                              for k, res in peers.items()},
