@@ -219,7 +219,7 @@ class GearPair:
         teeth h_a* = 1, h_f* = 1.25, rho* = 0.38 (assumed standard); bore radius 10 mm for
         both gears (assumed: the paper does not give it).
         """
-        common = dict(module=2e-3, face_width=20e-3, bore_radius=10e-3)
+        common: dict[str, Any] = dict(module=2e-3, face_width=20e-3, bore_radius=10e-3)
         return cls(Gear(25, **common), Gear(30, **common))
 
     @property
