@@ -161,7 +161,7 @@ impl PairModel {
     }
 
     /// Whether the pair that entered contact at mesh count n holds the cracked tooth.
-    fn holds_crack(&self, n: i64) -> bool {
+    pub fn holds_crack(&self, n: i64) -> bool {
         match &self.cracked {
             None => false,
             Some(c) => {

@@ -6,4 +6,5 @@ pub mod iso6336;
 pub mod mesh;
 pub mod quadrature;
 pub mod separation;
+pub mod transmission;
 pub mod tooth;
