@@ -1,5 +1,6 @@
 """Type stubs of the compiled core (hand-written; checked by mypy.stubtest in the tests)."""
 
+from collections.abc import Sequence
 from typing import Any, Protocol
 
 import numpy as np
@@ -34,6 +35,9 @@ __all__ = [
     "check_case",
     "simulate",
     "simulate_many",
+    "check_design_torque",
+    "static_transmission_error",
+    "transmission_error_map",
 ]
 
 __version__: str
@@ -301,3 +305,25 @@ def cwt(
     morse: tuple[float, float] | None = None,
 ) -> npt.NDArray[np.complex128] | npt.NDArray[np.complex64]: ...
 def istransform(values: npt.NDArray[np.complex128], n: int) -> npt.NDArray[np.float64]: ...
+
+# The loaded static transmission error (docs/real_gears.md §7).
+def static_transmission_error(
+    pinion: _GearLike,
+    wheel: _GearLike,
+    torque: float,
+    points_per_mesh: int,
+    periods: int,
+    root_model: str,
+    crack: _CrackLike | None = None,
+) -> dict[str, Any]: ...  # arrays per position and (positions, slots), and force: float
+def transmission_error_map(
+    pinion: _GearLike,
+    wheel: _GearLike,
+    torques: Sequence[float],
+    modifications: Sequence[_ModificationLike | None],
+    points_per_mesh: int,
+    periods: int,
+    root_model: str,
+    crack: _CrackLike | None = None,
+) -> dict[str, npt.NDArray[np.float64]]: ...  # peak_to_peak, mean: (modifications, torques)
+def check_design_torque(torque: float) -> None: ...

@@ -33,4 +33,8 @@ mod _core {
     fn build_profile() -> &'static str {
         if cfg!(debug_assertions) { "debug" } else { "release" }
     }
+
+    // the loaded static transmission error (docs/real_gears.md §7)
+    #[pymodule_export]
+    use super::stiffness::{check_design_torque, static_transmission_error, transmission_error_map};
 }

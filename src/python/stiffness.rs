@@ -197,3 +197,83 @@ pub fn check_crack(py: Python<'_>, crack: PyCrack, pinion: Option<PyGear>, wheel
 pub fn check_modification(py: Python<'_>, modification: PyModification) -> PyResult<()> {
     modification.spec().map(|_| ()).map_err(|e| to_py(py, e))
 }
+
+// ---- Loaded static transmission error (docs/real_gears.md §7) -------------------------------
+use crate::stiffness::separation::Modification;
+use crate::stiffness::transmission;
+
+/// LSTE of the pair under a pinion torque (N m): `points_per_mesh` positions per mesh period
+/// over `periods` mesh periods from pinion angle 0; arrays per position, and per position and
+/// pair slot (points, slots).
+#[pyfunction]
+#[pyo3(signature = (pinion, wheel, torque, points_per_mesh, periods, root_model, crack=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn static_transmission_error<'py>(
+    py: Python<'py>,
+    pinion: PyGear,
+    wheel: PyGear,
+    torque: f64,
+    points_per_mesh: i64,
+    periods: i64,
+    root_model: &str,
+    crack: Option<PyCrack>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let te = py
+        .detach(|| {
+            let model = build(&pinion, &wheel, root_model, crack.as_ref())?;
+            transmission::static_transmission_error(&model, pinion.surface()?, wheel.surface()?, torque, points_per_mesh, periods)
+        })
+        .map_err(|e| to_py(py, e))?;
+    let shape = (te.angle.len(), te.slots);
+    let d = PyDict::new(py);
+    d.set_item("angle", te.angle.into_pyarray(py))?;
+    d.set_item("te", te.te.into_pyarray(py))?;
+    d.set_item("load_share", rows(shape, te.load_share)?.into_pyarray(py))?;
+    d.set_item("contact_position", rows(shape, te.contact_position)?.into_pyarray(py))?;
+    d.set_item("pinion_tooth", rows(shape, te.pinion_tooth)?.into_pyarray(py))?;
+    d.set_item("wheel_tooth", rows(shape, te.wheel_tooth)?.into_pyarray(py))?;
+    d.set_item("unloaded", te.unloaded.into_pyarray(py))?;
+    d.set_item("force", te.force)?;
+    Ok(d)
+}
+
+/// Peak-to-peak and mean LSTE (m) as (modifications, torques) arrays, each modification (None:
+/// unmodified) applied to both gears in place of their own, their deviations kept.
+#[pyfunction]
+#[pyo3(signature = (pinion, wheel, torques, modifications, points_per_mesh, periods, root_model, crack=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn transmission_error_map<'py>(
+    py: Python<'py>,
+    pinion: PyGear,
+    wheel: PyGear,
+    torques: Vec<f64>,
+    modifications: Vec<Option<PyModification>>,
+    points_per_mesh: i64,
+    periods: i64,
+    root_model: &str,
+    crack: Option<PyCrack>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mods = modifications
+        .iter()
+        .map(|m| m.as_ref().map_or(Ok(Modification::NONE), PyModification::spec))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| to_py(py, e))?;
+    let (ptp, mean) = py
+        .detach(|| {
+            let model = build(&pinion, &wheel, root_model, crack.as_ref())?;
+            let (p, w) = (pinion.surface()?, wheel.surface()?);
+            transmission::statistics_map(&model, &p, &w, &mods, &torques, points_per_mesh, periods)
+        })
+        .map_err(|e| to_py(py, e))?;
+    let shape = (mods.len(), torques.len());
+    let d = PyDict::new(py);
+    d.set_item("peak_to_peak", rows(shape, ptp)?.into_pyarray(py))?;
+    d.set_item("mean", rows(shape, mean)?.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// Checks a relief design torque (N m, finite and > 0).
+#[pyfunction]
+pub fn check_design_torque(py: Python<'_>, torque: f64) -> PyResult<()> {
+    transmission::check_design_torque(torque).map_err(|e| to_py(py, e))
+}
