@@ -31,9 +31,11 @@ if TYPE_CHECKING:
     from .signal.timefrequency import TimeFrequency
     from .signal.synchronous import Decomposition
     from .stiffness.mesh import MeshStiffness, PairStiffness
+    from .stiffness.transmission_error import HarrisMap, TransmissionError
     from .studies import Study
 
-__all__ = ["SCALES", "plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_response", "plot_spectrum",
+__all__ = ["SCALES", "plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_transmission_error",
+           "plot_harris_map", "plot_response", "plot_spectrum",
            "plot_waterfall", "plot_time_frequency", "plot_max_components", "plot_residual"]
 
 _SIGNAL_UNITS = {"": ("displacement", "m"), "_vel": ("velocity", "m/s"), "_acc": ("acceleration", "m/s$^2$")}
@@ -147,6 +149,69 @@ def plot_pair_stiffness(p: PairStiffness, ax: matplotlib.axes.Axes | None = None
     ax.set_ylabel("stiffness (N/m)")
     ax.legend(fontsize="x-small", ncols=3)
     ax.grid(alpha=0.3, which="both")
+    return ax
+
+
+def plot_transmission_error(
+    te: TransmissionError,
+    ax: matplotlib.axes.Axes | None = None,
+    *,
+    x: str = "angle",
+    label: str | None = None,
+    **line_kwargs: Any,
+) -> matplotlib.axes.Axes:
+    """Loaded static transmission error (um) against pinion angle, or mesh periods with
+    ``x="mesh_periods"``; unloaded positions (infinite TE) are left as gaps.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import gearsim
+    >>> ax = gearsim.static_transmission_error(gearsim.GearPair.paper(), 20.0, points_per_mesh=20).plot()
+    >>> ax.get_ylabel()
+    'transmission error (um)'
+    """
+    ax = _axes(ax)
+    if x == "mesh_periods":
+        xs = te.angle * te.pair.pinion.teeth / (2 * np.pi)
+        ax.set_xlabel("pinion rotation (mesh periods)")
+    elif x == "angle":
+        xs = te.angle
+        ax.set_xlabel("pinion angle (rad)")
+    else:
+        raise ParameterError(f"x = {x!r} is not one of 'angle', 'mesh_periods'")
+    ax.plot(xs, np.where(te.unloaded, np.nan, te.te) * 1e6, label=label, **{"lw": 1.4, **line_kwargs})
+    ax.set_ylabel("transmission error (um)")
+    ax.set_xlim(xs[0], xs[-1])
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def plot_harris_map(h: HarrisMap, ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
+    """The Harris map: peak-to-peak transmission error (um) against torque (N m), one line
+    per tooth modification.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import gearsim
+    >>> pair = gearsim.GearPair.paper()
+    >>> h = gearsim.harris_map(pair, [0.0, 20.0, 40.0], [None, gearsim.ToothModification.long(pair, 3e-6)],
+    ...                        points_per_mesh=20)
+    >>> [t.get_text() for t in gearsim.plot.plot_harris_map(h).get_legend().get_texts()]
+    ['unmodified', 'linear tip 3 um over 3.73 mm']
+    """
+    ax = _axes(ax)
+    for row, lab in zip(h.peak_to_peak, h.labels):
+        ax.plot(h.torque, row * 1e6, marker="o", ms=3, lw=1.3, label=lab)
+    ax.set_xlabel("pinion torque (N m)")
+    ax.set_ylabel("peak-to-peak transmission error (um)")
+    ax.set_xlim(h.torque.min(), h.torque.max())
+    ax.set_ylim(bottom=0.0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
     return ax
 
 

@@ -8,6 +8,8 @@ from .geometry import Gear, GearPair
 from .iso6336 import Iso6336Stiffness, iso6336_stiffness
 from .modification import ToothModification
 from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
+from .transmission_error import HarrisMap, TransmissionError, design_tip_relief, harris_map, static_transmission_error
 
 __all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
-           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothModification"]
+           "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothModification",
+           "TransmissionError", "HarrisMap", "static_transmission_error", "design_tip_relief", "harris_map"]

@@ -1,0 +1,531 @@
+"""Loaded static transmission error (LSTE), tip-relief design and the Harris map
+(docs/real_gears.md §7).
+
+At each pinion angle of a uniform grid, the tooth pairs in contact (the pairs of
+:func:`~gearsim.mesh_stiffness`, with its grid and tooth numbering) each have their
+single-pair stiffness k_i and their no-load separation e_i along the line of action (relief,
+profile and pitch deviations of both teeth, runout of both gears; docs/real_gears.md §1-4).
+The quasi-static deflection delta solves
+
+    sum_i k_i max(delta - e_i, 0) = F,    F = T / r_b1,
+
+exactly, by taking the pairs in order of separation (the kernel's ``static_deflection``): the
+loaded static transmission error along the line of action, with rigid kinematics and without
+the backlash. Each pair carries k_i max(delta - e_i, 0) / F of the load. The Rust kernel is
+``src/stiffness/transmission.rs``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+
+from .. import _core
+from .. import _validate as v
+from ..errors import ParameterError, ParameterTypeError
+from .crack import Crack, RootModel
+from .geometry import GearPair
+from .mesh import _check_common, pair_stiffness
+from .modification import ReliefShape, ToothModification
+
+if TYPE_CHECKING:
+    import matplotlib.axes
+
+__all__ = ["TransmissionError", "HarrisMap", "static_transmission_error", "design_tip_relief", "harris_map"]
+
+Span = bool | Literal["hunting"]
+
+# design_tip_relief's search grid: 51 values of each bound, steps of 2 % of the C_a range and
+# 1.8 % of g_alpha (2 % of the L_a range)
+_GRID = 51
+# Nelder-Mead runs from this many of the best grid points
+_STARTS = 4
+
+
+def _xarray() -> Any:
+    try:
+        import xarray
+    except ImportError:
+        raise ImportError('to_xarray needs xarray: pip install xarray (or "gearsim[dask]")') from None
+    return xarray
+
+
+def _periods(pair: GearPair, revolution: object) -> int:
+    """Mesh periods of a record: 1, a pinion revolution (Z1), or the hunting period lcm(Z1, Z2)."""
+    if revolution is False or revolution is True:
+        return pair.pinion.teeth if revolution else 1
+    if isinstance(revolution, str):
+        if revolution == "hunting":
+            return math.lcm(pair.pinion.teeth, pair.wheel.teeth)
+        raise ParameterError(f"revolution = {revolution!r} is not one of False, True, 'hunting'")
+    raise ParameterTypeError(f"revolution must be a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
+
+
+def _check_faults(faults: object) -> None:
+    if isinstance(faults, (str, bytes)) or not isinstance(faults, Sequence):
+        raise ParameterTypeError(f"faults must be a sequence of faults, got {type(faults).__name__} {faults!r}")
+    if len(faults) > 0:
+        raise ParameterError(f"faults = {list(faults)!r} is out of range: the fault library (spalls, chipped and broken "
+                             "teeth) is not implemented yet, so only an empty sequence is accepted; a root crack is "
+                             "crack=gearsim.Crack(...)")
+
+
+def _modification(name: str, m: object) -> ToothModification | None:
+    if m is None or isinstance(m, ToothModification):
+        return m
+    raise ParameterTypeError(f"{name} must be a gearsim.ToothModification or None, got {type(m).__name__}")
+
+
+@dataclass(frozen=True, eq=False)
+class TransmissionError:
+    """Loaded static transmission error on a uniform grid of pinion angle.
+
+    Attributes
+    ----------
+    angle : ndarray, shape (n,)
+        Pinion angle (rad) from 0, when tooth 0 of each gear enters contact; endpoint
+        excluded: one mesh period, a pinion revolution or the hunting period.
+    te : ndarray, shape (n,)
+        Deflection along the line of action (m), backlash excluded; ``inf`` where no pair can
+        carry load (:attr:`unloaded`).
+    load_share : ndarray, shape (n, slots)
+        Share of the mesh force that each pair carries (sums to 1 over a row where loaded; 0
+        for a pair out of contact or standing open). Column j is the pair that entered
+        contact j mesh periods before the newest one, as row j of
+        :attr:`MeshStiffness.per_pair <gearsim.MeshStiffness.per_pair>`. At zero torque, the
+        limit of a vanishing load: the pairs at the smallest separation in proportion to their
+        stiffness.
+    contact_position : ndarray, shape (n, slots)
+        Each pair's contact position from N1 (m); 0 out of contact.
+    pinion_tooth, wheel_tooth : ndarray of int, shape (n, slots)
+        Each pair's teeth; -1 out of contact.
+    unloaded : ndarray of bool, shape (n,)
+        Positions where the total stiffness is 0; :attr:`peak_to_peak` and :attr:`mean` skip
+        them.
+    torque : float
+        Pinion torque (N m).
+    force : float
+        Mesh force F = T / r_b1 along the line of action (N).
+    pair, points_per_mesh, revolution, crack, root_model
+        The inputs.
+    """
+
+    angle: np.ndarray
+    te: np.ndarray
+    load_share: np.ndarray
+    contact_position: np.ndarray
+    pinion_tooth: np.ndarray
+    wheel_tooth: np.ndarray
+    unloaded: np.ndarray
+    torque: float
+    force: float
+    pair: GearPair = field(repr=False)
+    points_per_mesh: int
+    revolution: Span
+    crack: Crack | None
+    root_model: str
+
+    def __repr__(self) -> str:
+        # a summary: the arrays hold thousands of points
+        return (f"TransmissionError({self.angle.size} points over {self.mesh_periods} mesh periods at {self.torque:g} N m, "
+                f"peak-to-peak {self.peak_to_peak:.4g} m, mean {self.mean:.4g} m, crack={self.crack!r})")
+
+    @property
+    def _loaded(self) -> np.ndarray:
+        return self.te[~self.unloaded]
+
+    @property
+    def position(self) -> np.ndarray:
+        """Contact position of the newest pair in contact (column 0), from N1 (m): it runs
+        from the start of active contact over one base pitch in every mesh period."""
+        return self.contact_position[:, 0]
+
+    @property
+    def peak_to_peak(self) -> float:
+        """max - min of :attr:`te` over the loaded positions (m); NaN when none is loaded."""
+        t = self._loaded
+        return float(t.max() - t.min()) if t.size else math.nan
+
+    @property
+    def mean(self) -> float:
+        """Mean of :attr:`te` over the loaded grid positions (m): a grid mean, which depends on
+        where the samples fall on the stiffness jumps (docs/real_gears.md §7.3)."""
+        t = self._loaded
+        return float(t.mean()) if t.size else math.nan
+
+    @property
+    def max(self) -> float:
+        """Largest finite transmission error (m)."""
+        t = self._loaded
+        return float(t.max()) if t.size else math.nan
+
+    @property
+    def min(self) -> float:
+        """Smallest transmission error (m)."""
+        t = self._loaded
+        return float(t.min()) if t.size else math.nan
+
+    @property
+    def mesh_periods(self) -> int:
+        """Mesh periods the record spans."""
+        return self.angle.size // self.points_per_mesh
+
+    def to_dict(self) -> dict[str, Any]:
+        """Arrays, statistics and inputs as plain Python/NumPy objects."""
+        return {
+            "angle": self.angle,
+            "te": self.te,
+            "load_share": self.load_share,
+            "contact_position": self.contact_position,
+            "pinion_tooth": self.pinion_tooth,
+            "wheel_tooth": self.wheel_tooth,
+            "unloaded": self.unloaded,
+            "torque": self.torque,
+            "force": self.force,
+            "peak_to_peak": self.peak_to_peak,
+            "mean": self.mean,
+            "pair": self.pair.to_dict(),
+            "points_per_mesh": self.points_per_mesh,
+            "revolution": self.revolution,
+            "crack": None if self.crack is None else self.crack.to_dict(),
+            "root_model": self.root_model,
+        }
+
+    def to_xarray(self) -> Any:
+        """An ``xarray.Dataset`` on dimensions ``angle`` (rad) and ``pair`` (slot), with the
+        statistics and inputs as attributes (the pair and crack as JSON text)."""
+        xr = _xarray()
+        per_pair = ("angle", "pair")
+        data = {
+            "te": ("angle", self.te, {"units": "m", "long_name": "loaded static transmission error"}),
+            "unloaded": ("angle", self.unloaded),
+            "load_share": (per_pair, self.load_share, {"units": "1"}),
+            "contact_position": (per_pair, self.contact_position, {"units": "m", "long_name": "contact position from N1"}),
+            "pinion_tooth": (per_pair, self.pinion_tooth),
+            "wheel_tooth": (per_pair, self.wheel_tooth),
+        }
+        attrs = {"torque": self.torque, "force": self.force, "peak_to_peak": self.peak_to_peak, "mean": self.mean,
+                 "points_per_mesh": self.points_per_mesh, "revolution": str(self.revolution), "root_model": self.root_model,
+                 "pair": json.dumps(self.pair.to_dict()),
+                 "crack": "null" if self.crack is None else json.dumps(self.crack.to_dict())}
+        coords = {"angle": ("angle", self.angle, {"units": "rad"}), "pair": np.arange(self.load_share.shape[1])}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def plot(self, ax: matplotlib.axes.Axes | None = None, **kwargs: Any) -> matplotlib.axes.Axes:
+        """The transmission error against pinion angle; see :func:`gearsim.plot.plot_transmission_error`."""
+        from ..plot import plot_transmission_error
+
+        return plot_transmission_error(self, ax=ax, **kwargs)
+
+
+def static_transmission_error(
+    pair: GearPair,
+    torque: float,
+    *,
+    points_per_mesh: int = 200,
+    faults: Sequence[object] = (),
+    revolution: Span = False,
+    root_model: RootModel = "block",
+    crack: Crack | None = None,
+) -> TransmissionError:
+    """Loaded static transmission error of a gear pair under a pinion torque.
+
+    Each gear's modification and deviations (``Gear(modification=, errors=)``) set the pairs'
+    separations; the potential-energy engine sets their stiffness (with the cracked tooth's
+    own curve when ``crack`` is given).
+
+    Parameters
+    ----------
+    pair : GearPair
+    torque : float
+        Pinion torque T (N m), finite and >= 0; the mesh force is F = T / r_b1. At 0 the
+        result is the no-load transmission error, the smallest separation.
+    points_per_mesh : int, default 200
+        Grid points per mesh period (2 pi / Z1 of pinion rotation), 2 to 100000, and at most
+        10 million positions in the whole record.
+    faults : sequence, default ()
+        Reserved for the fault library (spalls, chipped and broken teeth), which is not
+        implemented yet: only an empty sequence is accepted, anything else raises
+        :class:`~gearsim.errors.ParameterError`. A root crack is ``crack=``.
+    revolution : bool or "hunting", default False
+        False: one mesh period from pinion angle 0 (pinion tooth 0 and wheel tooth 0
+        entering, the pair behind them leaving), enough for identical teeth. True: one pinion
+        revolution, Z1 mesh periods, needed when the teeth differ (deviations, runout, a
+        crack on the pinion). "hunting": lcm(Z1, Z2) mesh periods, after which the same
+        teeth meet again, needed for every pairing of wheel teeth (wheel deviations or a
+        wheel crack; wheel runout repeats only then).
+    root_model : {"block", "tian"}
+        Tooth root model of the stiffness (see :mod:`gearsim.stiffness.mesh`).
+    crack : Crack, optional
+        A crack on one tooth; its pairs have the cracked stiffness.
+
+    Returns
+    -------
+    TransmissionError
+
+    Raises
+    ------
+    gearsim.errors.ParameterError
+        A torque below 0 or not finite, a grid out of range, a non-empty ``faults``, a relief
+        longer than the path of contact.
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> pair = gearsim.GearPair.paper()
+    >>> te = gearsim.static_transmission_error(pair, 20.0)
+    >>> round(te.peak_to_peak * 1e6, 3), round(te.mean * 1e6, 3)  # um
+    (1.458, 2.396)
+    >>> from dataclasses import replace
+    >>> m = gearsim.ToothModification.long(pair, 3e-6)          # 3 um over (eps - 1) p_b
+    >>> relieved = gearsim.GearPair(replace(pair.pinion, modification=m), replace(pair.wheel, modification=m))
+    >>> round(gearsim.static_transmission_error(relieved, 20.0).peak_to_peak * 1e6, 3)
+    0.177
+    """
+    _check_common(pair, crack, root_model)
+    _check_faults(faults)
+    t = v.number("torque", torque)
+    n = v.count("points_per_mesh", points_per_mesh)
+    periods = _periods(pair, revolution)
+    out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack)
+    return TransmissionError(torque=t, pair=pair, points_per_mesh=n, revolution=revolution, crack=crack,
+                             root_model=root_model, **out)
+
+
+@dataclass(frozen=True, eq=False)
+class HarrisMap:
+    """Peak-to-peak loaded static transmission error against torque for several tooth
+    modifications (Harris 1958).
+
+    Attributes
+    ----------
+    torque : ndarray, shape (m,)
+        Pinion torques (N m).
+    peak_to_peak, mean : ndarray, shape (len(modifications), m)
+        Peak-to-peak and grid mean of the transmission error (m) of each modification (row)
+        at each torque (column).
+    modifications : tuple of ToothModification or None
+        Each applied to both gears in place of their own (None: unmodified).
+    pair, points_per_mesh, revolution, root_model
+        The inputs.
+    """
+
+    torque: np.ndarray
+    peak_to_peak: np.ndarray
+    mean: np.ndarray
+    modifications: tuple[ToothModification | None, ...]
+    pair: GearPair = field(repr=False)
+    points_per_mesh: int
+    revolution: Span
+    root_model: str
+
+    @property
+    def labels(self) -> list[str]:
+        """A legend label per modification: its shape, amount (um) and length (mm)."""
+        out = []
+        for m in self.modifications:
+            if m is None or m.is_none:
+                out.append("unmodified")
+                continue
+            parts = []
+            if m.tip_relief:
+                parts.append(f"tip {m.tip_relief * 1e6:.3g} um over {m.tip_relief_length * 1e3:.3g} mm")
+            if m.root_relief:
+                parts.append(f"root {m.root_relief * 1e6:.3g} um over {m.root_relief_length * 1e3:.3g} mm")
+            out.append(f"{m.shape} " + ", ".join(parts))
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """Arrays and inputs as plain Python/NumPy objects (modifications as dicts)."""
+        return {
+            "torque": self.torque,
+            "peak_to_peak": self.peak_to_peak,
+            "mean": self.mean,
+            "modifications": [None if m is None else m.to_dict() for m in self.modifications],
+            "labels": self.labels,
+            "pair": self.pair.to_dict(),
+            "points_per_mesh": self.points_per_mesh,
+            "revolution": self.revolution,
+            "root_model": self.root_model,
+        }
+
+    def to_xarray(self) -> Any:
+        """An ``xarray.Dataset`` on dimensions ``modification`` (labelled) and ``torque`` (N m)."""
+        xr = _xarray()
+        dims = ("modification", "torque")
+        data = {"peak_to_peak": (dims, self.peak_to_peak, {"units": "m"}), "mean": (dims, self.mean, {"units": "m"})}
+        coords = {"modification": self.labels, "torque": ("torque", self.torque, {"units": "N m"})}
+        attrs = {"points_per_mesh": self.points_per_mesh, "revolution": str(self.revolution), "root_model": self.root_model,
+                 "pair": json.dumps(self.pair.to_dict()),
+                 "modifications": json.dumps([None if m is None else m.to_dict() for m in self.modifications])}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def plot(self, ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
+        """The Harris map: peak-to-peak against torque, one line per modification; see
+        :func:`gearsim.plot.plot_harris_map`."""
+        from ..plot import plot_harris_map
+
+        return plot_harris_map(self, ax=ax)
+
+
+def harris_map(
+    pair: GearPair,
+    torques: Sequence[float] | np.ndarray,
+    modifications: Sequence[ToothModification | None],
+    *,
+    points_per_mesh: int = 200,
+    revolution: Span = False,
+    root_model: RootModel = "block",
+) -> HarrisMap:
+    """Peak-to-peak LSTE against torque for each modification: the Harris map.
+
+    Parameters
+    ----------
+    pair : GearPair
+        Its deviations are kept; its own modifications are replaced by each of
+        ``modifications`` in turn.
+    torques : array_like
+        Pinion torques (N m), each finite and >= 0.
+    modifications : sequence of ToothModification or None
+        Each applied to both gears (None: unmodified teeth).
+    points_per_mesh, revolution, root_model
+        As for :func:`static_transmission_error`.
+
+    Returns
+    -------
+    HarrisMap
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> pair = gearsim.GearPair.paper()
+    >>> h = gearsim.harris_map(pair, [0.0, 10.0, 20.0], [None, gearsim.ToothModification.long(pair, 3e-6)])
+    >>> (h.peak_to_peak * 1e6).round(3)  # um: relief cuts the LSTE near its design load only
+    array([[0.   , 0.729, 1.458],
+           [1.494, 0.801, 0.177]])
+    """
+    if not isinstance(pair, GearPair):
+        raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(pair).__name__}")
+    v.option("root_model", root_model)
+    try:
+        t = np.array(torques, dtype=float, ndmin=1)
+    except (TypeError, ValueError):
+        t = np.empty((0, 0))
+    if t.ndim != 1 or isinstance(torques, (str, bytes)):
+        raise ParameterTypeError(f"torques must be a 1-D sequence of numbers (N m), got {type(torques).__name__} {torques!r}")
+    if isinstance(modifications, ToothModification) or not isinstance(modifications, Sequence):
+        raise ParameterTypeError("modifications must be a sequence of gearsim.ToothModification or None, "
+                                 f"got {type(modifications).__name__}")
+    mods = tuple(_modification(f"modifications[{i}]", m) for i, m in enumerate(modifications))
+    n = v.count("points_per_mesh", points_per_mesh)
+    periods = _periods(pair, revolution)
+    out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model)
+    return HarrisMap(torque=t, modifications=mods, pair=pair, points_per_mesh=n, revolution=revolution,
+                     root_model=root_model, **out)
+
+
+def design_tip_relief(
+    pair: GearPair,
+    torque: float,
+    *,
+    shape: ReliefShape = "linear",
+    points_per_mesh: int = 200,
+) -> ToothModification:
+    """The tip relief, the same on both gears, that minimises the peak-to-peak LSTE at a torque.
+
+    The search is over the amount C_a and the length L_a (Harris 1958: relief sized for one
+    load flattens the transmission error there):
+
+    1. a grid of 51 x 51 values, C_a in [0, 3 F / k_min] and L_a in [0.1, 1] g_alpha, with
+       F = T / r_b1, k_min the smallest single-pair stiffness along the path of contact and
+       g_alpha the path of contact (steps of 2 % of the C_a range and 1.8 % of g_alpha);
+    2. from each of the four best grid points more than two steps apart (the objective has
+       many shallow dents), a 21 x 21 grid over the neighbouring cells, then Nelder-Mead
+       (scipy.optimize) within the same bounds from its best point; the best end wins.
+
+    Both stages use the same positions: one mesh period of ``points_per_mesh`` points, or a
+    pinion revolution when either gear has deviations (then the teeth differ). The objective,
+    max - min over the grid, is not smooth, so the optimum is a grid optimum; a finer grid
+    moves it slightly (docs/real_gears.md §7.4).
+
+    Parameters
+    ----------
+    pair : GearPair
+        Its deviations are kept; its own modifications are ignored.
+    torque : float
+        Design pinion torque (N m), finite and > 0.
+    shape : {"linear", "parabolic"}
+    points_per_mesh : int, default 200
+
+    Returns
+    -------
+    ToothModification
+        Tip relief only (no root relief), for both gears.
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> pair = gearsim.GearPair.paper()
+    >>> m = gearsim.design_tip_relief(pair, 20.0)
+    >>> round(m.tip_relief * 1e6, 2), round(m.tip_relief_length * 1e3, 2)  # um, mm
+    (3.99, 3.02)
+    >>> h = gearsim.harris_map(pair, [20.0], [m])
+    >>> bool(h.peak_to_peak[0, 0] < 0.25e-6)
+    True
+    """
+    try:
+        from scipy.optimize import minimize
+    except ImportError:
+        raise ImportError("design_tip_relief needs scipy (its Nelder-Mead search): pip install scipy") from None
+    if not isinstance(pair, GearPair):
+        raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(pair).__name__}")
+    t = v.number("torque", torque)
+    _core.check_design_torque(t)
+    v.option("shape", shape)
+    n = v.count("points_per_mesh", points_per_mesh)
+    periods = pair.pinion.teeth if (pair.pinion.errors is not None or pair.wheel.errors is not None) else 1
+    path = pair.contact_end - pair.contact_start
+    k_min = float(pair_stiffness(pair, np.linspace(pair.contact_start, pair.contact_end, 201)).total.min())
+    c_max = 3.0 * t / pair.pinion.base_radius / k_min
+
+    def peak_to_peak(mods: list[ToothModification]) -> np.ndarray:
+        return _core.transmission_error_map(pair.pinion, pair.wheel, [t], mods, n, periods, "block")["peak_to_peak"][:, 0]
+
+    # x = (C_a / c_max, L_a / g_alpha): both of order 1 for the simplex
+    def relief(x: np.ndarray) -> ToothModification:
+        return ToothModification(tip_relief=float(x[0]) * c_max, tip_relief_length=float(x[1]) * path, shape=shape)
+
+    amounts, lengths = np.linspace(0.0, 1.0, _GRID), np.linspace(0.1, 1.0, _GRID)
+    grid = np.array([(a, b) for a in amounts for b in lengths])
+    ptp = peak_to_peak([relief(x) for x in grid])
+    step = np.array([amounts[1], lengths[1] - lengths[0]])
+    # The objective is jagged (each grid position that changes its active pair set makes a
+    # kink), so Nelder-Mead stops in the first dent it finds: start it from the best grid
+    # points that are more than two steps apart, and keep the best end.
+    starts: list[np.ndarray] = []
+    for i in np.argsort(ptp, kind="stable"):
+        if all(np.any(np.abs(grid[i] - s0) > 2.0 * step) for s0 in starts):
+            starts.append(grid[i])
+        if len(starts) == _STARTS:
+            break
+    best_x, best_f = grid[int(np.argmin(ptp))], float(ptp.min())
+    lo, hi = np.array([0.0, 0.1]), np.array([1.0, 1.0])
+    local = np.linspace(-1.0, 1.0, 21)
+    for x0 in starts:
+        # a finer grid over the neighbouring cells finds the deepest dent near the start,
+        # then a simplex of a tenth of a cell polishes it
+        fine = np.clip([x0 + step * (a, b) for a in local for b in local], lo, hi)
+        x1 = fine[int(np.argmin(peak_to_peak([relief(x) for x in fine])))]
+        simplex = np.clip([x1, x1 + (0.1 * step[0], 0.0), x1 + (0.0, 0.1 * step[1])], lo, hi)
+        result = minimize(lambda x: float(peak_to_peak([relief(x)])[0]), x1, method="Nelder-Mead",
+                          bounds=list(zip(lo, hi)),
+                          options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-14, "maxfev": 400})
+        if result.fun < best_f:
+            best_x, best_f = result.x, float(result.fun)
+    x = best_x
+    return relief(np.clip(x, [0.0, 0.1], [1.0, 1.0]))
