@@ -116,7 +116,9 @@ fn solve_position(k: &[f64], e: &[f64], force: f64, share: &mut [f64]) -> f64 {
             share[i] = k[i] * (delta - e[i]).max(0.0) / force;
         }
     } else {
-        let touching = |i: usize| k[i] > 0.0 && e[i] <= delta;
+        // compared with the smallest separation itself: delta = k e / k may be an ulp off it
+        let least = (0..k.len()).filter(|&i| k[i] > 0.0).map(|i| e[i]).fold(f64::INFINITY, f64::min);
+        let touching = |i: usize| k[i] > 0.0 && e[i] == least;
         let total: f64 = (0..k.len()).filter(|&i| touching(i)).map(|i| k[i]).sum();
         for i in (0..k.len()).filter(|&i| touching(i)) {
             share[i] = k[i] / total;
@@ -450,6 +452,12 @@ mod tests {
         let mut share = [1.0, 1.0];
         assert_eq!(solve_position(&[0.0, 0.0], &[0.0, 1e-6], 100.0, &mut share), f64::INFINITY);
         assert_eq!(share, [0.0, 0.0]);
+        // at no load the pair at the smallest separation takes it all, even where k e / k
+        // rounds below e
+        let k = 1.8100123e8;
+        let e = (1..5000).map(|j| j as f64 * 1.1e-9).find(|e| k * e / k != *e).unwrap();
+        assert_eq!(solve_position(&[k, 2e8], &[e, 1e-6], 0.0, &mut share), k * e / k);
+        assert_eq!(share, [1.0, 0.0]);
         let (lo, hi, mean) = finite_stats(&[1.0, f64::INFINITY, 3.0]);
         assert_eq!((lo, hi, mean), (1.0, 3.0, 2.0));
         assert!(finite_stats(&[f64::INFINITY]).0.is_nan());
