@@ -348,3 +348,18 @@ def test_results_convert_and_plot():
 def test_bad_input_is_named(call, error, match):
     with pytest.raises(error, match=match):
         call()
+
+
+def test_option_hints_are_the_kernel_names():
+    import inspect
+    import typing
+
+    from gearsim._validate import OPTIONS
+    from gearsim.stiffness import crack, modification
+
+    # the hints are hand-written Literal aliases (strings under postponed annotations)
+    hints = {"shape": (gearsim.design_tip_relief, "ReliefShape", modification.ReliefShape),
+             "root_model": (gearsim.static_transmission_error, "RootModel", crack.RootModel)}
+    for name, (func, written, alias) in hints.items():
+        assert inspect.signature(func).parameters[name].annotation == written
+        assert typing.get_args(alias) == OPTIONS[name]
