@@ -34,11 +34,9 @@ def tooth_errors(gear, *, single_pitch=0.0, profile_slope=0.0, profile_form=0.0,
                  form_phase=None, form_cycles=None, runout_phase=None):
     """Manufacturing deviations for ``gear`` given per tooth (arrays of Z or scalars; m, rad).
 
-    The ONE place that builds gear errors: gearsim.stiffness.tooth_errors is a stand-in that
-    will be replaced by the ISO 1328 implementation (same ErrorTable fields); adapt this
-    function only. The reference reads nothing but ``gear.error_table``. The stand-in has no
-    form phases, form cycle count or runout phase of its own (0, 2.5, 0): when one is given
-    here, its table is overridden by a subclass so that those conventions are tested too.
+    The ONE place that builds gear errors; the reference reads nothing but
+    ``gear.error_table``. Given form phases, form cycles or a runout phase override the drawn
+    ones through a subclass, so that those conventions are tested with chosen values.
     """
     from gearsim.stiffness.tooth_errors import ToothErrors
     kw = {"single_pitch": single_pitch, "profile_slope": profile_slope, "profile_form": profile_form,
@@ -51,8 +49,8 @@ def tooth_errors(gear, *, single_pitch=0.0, profile_slope=0.0, profile_form=0.0,
         over["form_phase"] = np.broadcast_to(np.asarray(form_phase, float), (gear.teeth,)).copy()
 
     class _Given(ToothErrors):
-        def table(self, g):
-            return dataclasses.replace(super().table(g), **over)
+        def table(self, g, gear_index=0):
+            return dataclasses.replace(super().table(g, gear_index), **over)
     return _Given(**kw)
 
 

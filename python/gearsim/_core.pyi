@@ -1,5 +1,6 @@
 """Type stubs of the compiled core (hand-written; checked by mypy.stubtest in the tests)."""
 
+from collections.abc import Sequence
 from typing import Any, Protocol
 
 import numpy as np
@@ -37,6 +38,9 @@ __all__ = [
     "check_case",
     "simulate",
     "simulate_many",
+    "check_design_torque",
+    "static_transmission_error",
+    "transmission_error_map",
 ]
 
 __version__: str
@@ -327,3 +331,24 @@ def check_tooth_errors(errors: _ToothErrorsLike) -> None: ...  # raises on a bad
 def tooth_error_table(
     errors: _ToothErrorsLike, teeth: int, module: float, face_width: float, gear_index: int
 ) -> dict[str, Any]: ...  # arrays (m, rad), floats, and tolerances: dict or None
+# The loaded static transmission error (docs/real_gears.md §7).
+def static_transmission_error(
+    pinion: _GearLike,
+    wheel: _GearLike,
+    torque: float,
+    points_per_mesh: int,
+    periods: int,
+    root_model: str,
+    crack: _CrackLike | None = None,
+) -> dict[str, Any]: ...  # arrays per position and (positions, slots), and force: float
+def transmission_error_map(
+    pinion: _GearLike,
+    wheel: _GearLike,
+    torques: Sequence[float],
+    modifications: Sequence[_ModificationLike | None],
+    points_per_mesh: int,
+    periods: int,
+    root_model: str,
+    crack: _CrackLike | None = None,
+) -> dict[str, npt.NDArray[np.float64]]: ...  # peak_to_peak, mean: (modifications, torques)
+def check_design_torque(torque: float) -> None: ...

@@ -9,4 +9,5 @@ pub mod mesh;
 pub mod quadrature;
 pub mod separation;
 pub mod random;
+pub mod transmission;
 pub mod tooth;

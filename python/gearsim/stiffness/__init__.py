@@ -10,7 +10,9 @@ from .iso6336 import Iso6336Stiffness, iso6336_stiffness
 from .modification import ToothModification
 from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
 from .tooth_errors import ErrorTable, Iso1328Tolerances, ToothErrors, iso1328_tolerances
+from .transmission_error import HarrisMap, TransmissionError, design_tip_relief, harris_map, static_transmission_error
 
 __all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
            "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothModification", "ToothErrors", "ErrorTable",
-           "Iso1328Tolerances", "iso1328_tolerances"]
+           "Iso1328Tolerances", "iso1328_tolerances", "TransmissionError", "HarrisMap", "static_transmission_error",
+           "design_tip_relief", "harris_map"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -50,7 +51,9 @@ class Gear:
     errors : ToothErrors, optional
         Manufacturing deviations per tooth (:class:`~gearsim.ToothErrors`, drawn
         reproducibly from its seed or given per tooth); a dict as :meth:`to_dict` writes it is
-        accepted. Default: none (ideal teeth).
+        accepted. Default: none (ideal teeth). The gear's place in a pair enters the draw: a
+        :class:`GearPair` draws its wheel's errors as gear 1, so one ``ToothErrors`` on both
+        gears gives independent errors (:attr:`error_table` of a gear on its own is gear 0's).
 
     Notes
     -----
@@ -208,6 +211,11 @@ class GearPair:
             g = getattr(self, name)
             if not isinstance(g, Gear):
                 raise ParameterTypeError(f"{name} must be a gearsim.Gear, got {type(g).__name__}")
+        if self.wheel.errors is not None:
+            # the wheel draws as gear 1 (a copy: the caller's Gear may be a pinion elsewhere)
+            wheel = copy.copy(self.wheel)
+            object.__setattr__(wheel, "_error_table", wheel.errors.table(wheel, 1))
+            object.__setattr__(self, "wheel", wheel)
         # the kernel refuses a wheel of another module or pressure angle
         object.__setattr__(self, "_geometry", dict(_core.pair_geometry(self.pinion, self.wheel)))
 
@@ -219,7 +227,7 @@ class GearPair:
         teeth h_a* = 1, h_f* = 1.25, rho* = 0.38 (assumed standard); bore radius 10 mm for
         both gears (assumed: the paper does not give it).
         """
-        common = dict(module=2e-3, face_width=20e-3, bore_radius=10e-3)
+        common: dict[str, Any] = dict(module=2e-3, face_width=20e-3, bore_radius=10e-3)
         return cls(Gear(25, **common), Gear(30, **common))
 
     @property
