@@ -52,7 +52,7 @@ def test_the_derived_masses_change_the_response():
 
 
 def test_explicit_values_override_the_derived_ones():
-    (mp, jp), (mg, jg) = closed_form(20, 10e-3), closed_form(40, 20e-3)
+    (_, jp), (mg, _) = closed_form(20, 10e-3), closed_form(40, 20e-3)
     s = gearsim.System(pair=CUSTOM, pinion_mass=0.5, wheel_inertia=4e-3)
     assert (s.pinion_mass, s.wheel_inertia) == (0.5, 4e-3)
     assert s.wheel_mass == pytest.approx(mg, rel=1e-12) and s.pinion_inertia == pytest.approx(jp, rel=1e-12)

@@ -1,6 +1,5 @@
 """Bad input and round trips of the real-gear parameters: ToothModification,
 Gear(modification=...), System(transmission_error=...) (docs/real_gears.md)."""
-import dataclasses
 import math
 import warnings
 

@@ -6,8 +6,6 @@ evaluate the same closed model, the reference with adaptive quad at epsrel = 1e-
 1e-6 leaves room only for gearsim's quadrature error (docs/stiffness.md §7: < 1e-6).
 """
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
