@@ -43,6 +43,30 @@ impl Harmonic {
     }
 }
 
+/// Harmonics that look like a unit slip: an amplitude above 5 % of the module (micrometres
+/// given in mm), or a harmonic above 50 (a frequency in Hz given for the multiple of the mesh
+/// frequency: it would also make the run very long).
+pub fn implausible(list: &[Harmonic], module: f64) -> Vec<String> {
+    let mut out = Vec::new();
+    for h in list {
+        if h.amplitude.abs() > 0.05 * module {
+            out.push(format!(
+                "transmission_error amplitude = {} m is more than 5 % of the module ({} m): transmission errors are micrometres (1e-6 m); was it given in mm or um?",
+                crate::error::real(h.amplitude),
+                crate::error::real(module)
+            ));
+        }
+        if h.harmonic > 50.0 {
+            out.push(format!(
+                "transmission_error harmonic = {} is the multiple of the mesh frequency, not a frequency in Hz: the run resolves {} times the mesh frequency",
+                crate::error::real(h.harmonic),
+                crate::error::real(h.harmonic)
+            ));
+        }
+    }
+    out
+}
+
 /// Sources of separation of one gear pair, as the caller gives them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactInput {

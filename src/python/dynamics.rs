@@ -266,8 +266,11 @@ pub fn check_system(py: Python<'_>, system: PySystem, pinion: PyGear, wheel: PyG
         let crack = crack.as_ref().map(PyCrack::spec).transpose()?;
         tvms.check_crack(crack.as_ref())?;
         let pair = PairGeometry::new(pinion.spec(), wheel.spec())?;
-        contact::resolve(&params, &pair, system.contact(&pinion, &wheel)?)?;
-        Ok(params.implausible(&pair))
+        let input = system.contact(&pinion, &wheel)?;
+        let mut warnings = params.implausible(&pair);
+        warnings.extend(contact::implausible(&input.transmission_error, pair.pinion.spec.module));
+        contact::resolve(&params, &pair, input)?;
+        Ok(warnings)
     };
     run().map_err(|e| to_py(py, e))
 }

@@ -175,7 +175,11 @@ pub fn check_gear(py: Python<'_>, gear: PyGear) -> PyResult<Vec<String>> {
         let mut warnings = spec.implausible();
         let g = GearGeometry::new(spec)?;
         warnings.extend(fillet::fit_warning(&g));
-        warnings.extend(gear.surface()?.modification.implausible(spec.module));
+        let surface = gear.surface()?;
+        warnings.extend(surface.modification.implausible(spec.module));
+        if let Some(t) = &surface.errors {
+            warnings.extend(t.implausible(spec.module));
+        }
         Ok(warnings)
     };
     run().map_err(|e| to_py(py, e))

@@ -163,6 +163,28 @@ impl ToothTable {
         Ok(())
     }
 
+    /// Deviations far above any real gear's (more than 5 % of the module: ISO 1328 grade 11
+    /// allows about 1 % of a 2 mm module per tooth), most likely mm or um given for m.
+    pub fn implausible(&self, module: f64) -> Vec<String> {
+        let largest = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let mut out = Vec::new();
+        for (name, v) in [
+            ("profile_slope", largest(&self.profile_slope)),
+            ("profile_form", largest(&self.profile_form)),
+            ("pitch_position", largest(&self.pitch_position)),
+            ("runout", self.runout.abs()),
+        ] {
+            if v > 0.05 * module {
+                out.push(format!(
+                    "{name} reaches {} m, more than 5 % of the module ({} m): tooth errors are micrometres (1e-6 m); were they given in mm or um?",
+                    real(v),
+                    real(module)
+                ));
+            }
+        }
+        out
+    }
+
     /// Profile deviation (+ = plus material, m) of tooth k at normalised roll position s_hat
     /// (0 at the start of active profile, 1 at the tip) and its derivative in s_hat.
     #[inline]

@@ -165,6 +165,10 @@ def _modification(m: object) -> ToothModification | None:
     if m is None or isinstance(m, ToothModification):
         return m
     if isinstance(m, dict):
+        unknown = set(m) - set(ToothModification.__dataclass_fields__)
+        if unknown:
+            raise ParameterTypeError(f"modification has unknown fields {sorted(unknown)}: the fields are "
+                                     f"{', '.join(ToothModification.__dataclass_fields__)}")
         return ToothModification(**m)
     raise ParameterTypeError(f"modification must be a gearsim.ToothModification, got {type(m).__name__}")
 
