@@ -15,7 +15,7 @@ Examples
 from __future__ import annotations
 
 from ._core import __version__
-from .dynamics import PairStiffnessCurve, Response, System, load, simulate, simulate_many
+from .dynamics import PairStiffnessCurve, Response, SpeedProfile, System, load, simulate, simulate_many
 from .errors import GearsimError
 from .features import Features
 from .signal import (
@@ -74,6 +74,7 @@ __all__ = [
     "iso6336_stiffness",
     "ToothModification",
     "System",
+    "SpeedProfile",
     "PairStiffnessCurve",
     "simulate",
     "simulate_many",

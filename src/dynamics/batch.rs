@@ -8,6 +8,7 @@ use super::model::State;
 use super::params::DynamicsParams;
 pub use super::simulate::CaseError;
 use super::simulate::{self as kernel, Method, Record, Sampling, Tvms};
+use super::speed::SpeedProfile;
 use crate::error::GearError;
 use crate::options::options;
 use crate::signal::tfr;
@@ -44,6 +45,9 @@ pub struct Case {
     /// Set when the caller filters the record and keeps every `factor`-th sample (the
     /// measured chain: integrated at `factor` times the output rate).
     pub decimation: Option<Decimation>,
+    /// A varying nominal pinion speed; None (or a constant profile, which replaces
+    /// `params.pinion_speed`) runs at constant speed, bit for bit as without it.
+    pub speed: Option<SpeedProfile>,
 }
 
 /// The caller's low-pass filtering and decimation of a record.
@@ -100,7 +104,22 @@ pub fn check_memory(case: &Case) -> Result<(), GearError> {
 /// Builds the model and integrates one case; `cancel` is polled once per step.
 pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseError> {
     check_memory(case)?;
-    let mut model = kernel::build_model(case.pinion, case.wheel, case.params, case.tvms, case.crack)?;
+    // the model's constant speed is the profile's initial one (its period averages, the
+    // plausibility checks); a constant profile is that speed and nothing else
+    let mut params = case.params;
+    let speed = match &case.speed {
+        None => None,
+        Some(SpeedProfile::Constant(w)) => {
+            params.pinion_speed = *w;
+            None
+        }
+        Some(s) => {
+            params.pinion_speed = s.initial();
+            Some(s.clone())
+        }
+    };
+    let mut model = kernel::build_model(case.pinion, case.wheel, params, case.tvms, case.crack)?;
+    model.set_speed(speed);
     let geometry = crate::stiffness::geometry::PairGeometry::new(case.pinion, case.wheel)?;
     model.attach_contact(&geometry, case.contact.clone())?;
     let z0 = case.initial_state.unwrap_or_else(|| kernel::static_state(&model));
@@ -169,6 +188,7 @@ mod tests {
             method: MethodChoice::Auto,
             memory_limit: 1e9,
             decimation: None,
+            speed: None,
         }
     }
 

@@ -149,10 +149,11 @@ impl GearModel {
 
     #[inline(always)]
     fn boundaries(&self, c: &PairContact, t: f64, z: &State, mode: &Mode, out: &mut [Boundaries; MAX_PAIRS]) {
-        let omega = self.p.pinion_speed;
+        // nominal angle and speed: Omega t and Omega at constant speed, Theta(t) and Omega(t)
+        let (theta, omega) = self.nominal(t);
         let travel = self.travel(t);
         let s_dot = self.rb_p * omega;
-        let (ec, dec) = c.common(omega * t, omega);
+        let (ec, dec) = c.common(theta, omega);
         let b = self.p.backlash;
         let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
         let du = self.r_p * z[9] - self.r_g * z[10] - z[13] + z[15];

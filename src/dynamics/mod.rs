@@ -8,3 +8,4 @@ pub mod model;
 pub mod params;
 pub mod record;
 pub mod simulate;
+pub mod speed;

@@ -9,6 +9,7 @@
 use super::contact::PairContact;
 use super::curve::StiffnessCurve;
 use super::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
+use super::speed::SpeedProfile;
 use crate::ode::Rhs;
 use crate::stiffness::crack::CrackedGear;
 use nalgebra::SVector;
@@ -90,13 +91,37 @@ pub struct GearModel {
     /// Per-pair contact (modifications, deviations, imposed transmission error); None runs
     /// the aggregate model.
     pub contact: Option<PairContact>,
+    /// A varying nominal speed (docs/dynamics.md §13); None rotates at `p.pinion_speed`, by
+    /// today's expressions exactly (a constant profile is turned into that speed).
+    pub speed: Option<SpeedProfile>,
+    /// rho = Z1 / Z2 and I_tot,p = I_m + I_p + rho^2 (I_g + I_l) (kg m^2): the nominal
+    /// acceleration's inertia terms and the motor's feed-forward.
+    pub speed_ratio: f64,
+    pub feed_forward_inertia: f64,
 }
 
 impl GearModel {
     /// Travel of the nominal contact along the line of action since t = 0 (m).
     #[inline]
     pub fn travel(&self, t: f64) -> f64 {
-        self.rb_p * self.p.pinion_speed * t
+        match &self.speed {
+            None => self.rb_p * self.p.pinion_speed * t,
+            Some(s) => self.rb_p * s.theta(t),
+        }
+    }
+
+    /// Nominal pinion angle Theta(t) (rad) and speed Omega(t) (rad/s).
+    #[inline]
+    pub fn nominal(&self, t: f64) -> (f64, f64) {
+        match &self.speed {
+            None => (self.p.pinion_speed * t, self.p.pinion_speed),
+            Some(s) => (s.theta(t), s.omega(t)),
+        }
+    }
+
+    /// Sets a varying nominal speed (None: constant `p.pinion_speed`).
+    pub fn set_speed(&mut self, speed: Option<SpeedProfile>) {
+        self.speed = speed;
     }
 
     /// Whether the pair that entered at mesh count `count` holds the cracked tooth.
@@ -256,9 +281,15 @@ impl GearModel {
         let m = self.mesh(t, z, mode);
         let tc1 = p.motor_coupling_stiffness * (z[0] - z[1]) + p.motor_coupling_damping * (z[8] - z[9]);
         let tc2 = p.load_coupling_stiffness * (z[2] - z[3]) + p.load_coupling_damping * (z[10] - z[11]);
+        // the nominal acceleration Omega' (0 at constant speed: x - 0 * y is x, bit for bit)
+        let (acc, omega_g) = match &self.speed {
+            None => (0.0, self.omega_g),
+            Some(s) => (s.omega_dot(t), s.omega(t) * self.r_p / self.r_g),
+        };
         let tl = match p.load {
             Load::Balanced => self.load_torque,
-            Load::Viscous => self.load_torque * (1.0 + z[11] / self.omega_g),
+            // damping T_l0 / Omega_g(t) about the nominal motion: the nominal load stays T_l0
+            Load::Viscous => self.load_torque * (1.0 + z[11] / omega_g),
         };
         let (kb, cb) = (p.bearing_stiffness, p.bearing_damping);
         let mut d = State::zeros();
@@ -266,10 +297,15 @@ impl GearModel {
             d[i] = z[8 + i];
         }
         let inv = &self.inverse_inertia;
-        d[8] = (p.motor_torque - tc1) * inv[0];
-        d[9] = (tc1 - self.r_p * m.force + m.friction_moment_pinion) * inv[1];
-        d[10] = (self.r_g * m.force - tc2 + m.friction_moment_wheel) * inv[2];
-        d[11] = (tc2 - tl) * inv[3];
+        // theta = Theta + phi: each rotational equation gains -I Omega' (rho Omega' on the
+        // wheel side), and the motor supplies the feed-forward I_tot,p Omega' that keeps the
+        // rigid mode on the nominal rotation (docs/dynamics.md §13)
+        let tm = p.motor_torque + self.feed_forward_inertia * acc;
+        let acc_g = self.speed_ratio * acc;
+        d[8] = (tm - tc1) * inv[0] - acc;
+        d[9] = (tc1 - self.r_p * m.force + m.friction_moment_pinion) * inv[1] - acc;
+        d[10] = (self.r_g * m.force - tc2 + m.friction_moment_wheel) * inv[2] - acc_g;
+        d[11] = (tc2 - tl) * inv[3] - acc_g;
         d[12] = (m.friction - kb * z[4] - cb * z[12]) * inv[4];
         d[13] = (m.force - kb * z[5] - cb * z[13]) * inv[5];
         d[14] = (-m.friction - kb * z[6] - cb * z[14]) * inv[6];

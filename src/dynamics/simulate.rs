@@ -150,7 +150,12 @@ pub fn build_model(
             1.0 / params.wheel_mass,
         ],
         contact: None,
+        speed: None,
+        speed_ratio: g.pinion.spec.teeth as f64 / g.wheel.spec.teeth as f64,
+        feed_forward_inertia: 0.0,
     };
+    let rho = model.speed_ratio;
+    model.feed_forward_inertia = params.motor_inertia + ip + rho * rho * (ig + params.load_inertia);
     let (mean, loss) = period_averages(&model);
     model.mean_stiffness = mean;
     model.constant_mesh = matches!(tvms, Tvms::Constant(_));
@@ -181,7 +186,8 @@ pub fn breakpoint_fractions(model: &GearModel) -> Vec<f64> {
     f
 }
 
-/// Healthy mean mesh stiffness over a mesh period, and the quasi-static friction torque loss
+/// Healthy mean mesh stiffness over a mesh period (at constant speed: both are averages over
+/// the positions of a mesh period, which a varying speed does not change), and the quasi-static friction torque loss
 /// referred to the pinion, Delta T_f = mu (1 + rho) <sum |N_i| |s_i - s_P|> with N = T_m / R_p
 /// (docs/dynamics.md §6), both integrated exactly on the smooth pieces of the period.
 fn period_averages(model: &GearModel) -> (f64, f64) {
@@ -221,7 +227,7 @@ fn period_averages(model: &GearModel) -> (f64, f64) {
 }
 
 fn clone_shallow(m: &GearModel) -> GearModel {
-    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, ..*m }
+    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, speed: None, ..*m }
 }
 
 /// Static equilibrium at the mean stiffness without friction forces (docs/dynamics.md §10); the
@@ -480,6 +486,11 @@ fn run<S: SegmentSolver<16>>(
     let t_stop = k_end as f64 / fs;
     let mesh_time = model.base_pitch / (model.rb_p * model.p.pinion_speed);
     let fractions = breakpoint_fractions(model);
+    // varying speed: breakpoint k + fraction is at Theta^-1((k + fraction) mesh angle), each
+    // from its own k (no accumulated round-off); Omega' jumps at the profile's kinks
+    let mesh_angle = model.base_pitch / model.rb_p;
+    let kinks = model.speed.as_ref().map_or(Vec::new(), |s| s.kinks());
+    let mut next_kink = 0usize;
     let next_k = std::cell::Cell::new(k_first);
     // time of the next sample, k / fs, kept alongside so the per-step test needs no division
     let next_t = std::cell::Cell::new(k_first as f64 / fs);
@@ -503,11 +514,20 @@ fn run<S: SegmentSolver<16>>(
                 idx = 0;
                 period += 1;
             }
-            tb = (period as f64 + fractions[idx]) * mesh_time;
+            tb = match &model.speed {
+                None => (period as f64 + fractions[idx]) * mesh_time,
+                Some(s) => s.time_at((period as f64 + fractions[idx]) * mesh_angle),
+            };
             if tb > t * (1.0 + 1e-15) + 1e-300 {
                 break;
             }
             idx += 1;
+        }
+        while next_kink < kinks.len() && kinks[next_kink] <= t * (1.0 + 1e-15) + 1e-300 {
+            next_kink += 1;
+        }
+        if next_kink < kinks.len() && kinks[next_kink] < tb {
+            tb = kinks[next_kink];
         }
         // A breakpoint within round-off of a sample time is moved onto it, so that the sample
         // reliably takes the right-hand limit (the new segment's mode).

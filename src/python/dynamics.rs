@@ -10,6 +10,7 @@ use crate::dynamics::contact;
 use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::record::Outputs;
 use crate::dynamics::simulate::{self as kernel, Method, Sampling};
+use crate::dynamics::speed::SpeedProfile;
 use crate::stiffness::geometry::PairGeometry;
 use crate::error::GearError;
 use nalgebra::SVector;
@@ -73,6 +74,68 @@ pub struct PyCase {
     outputs: Option<PyOutputs>,
     #[pyo3(attribute)]
     memory_limit: f64,
+    #[pyo3(attribute)]
+    speed: Option<PySpeed>,
+}
+
+/// `gearsim.SpeedProfile`, read by attribute: its kind and its parameters in the public
+/// units (rev/min, s, Hz); the kernel checks their ranges and converts to rad/s.
+#[derive(FromPyObject)]
+pub struct PySpeed {
+    #[pyo3(attribute)]
+    kind: String,
+    #[pyo3(attribute)]
+    rpm: Vec<f64>,
+    #[pyo3(attribute)]
+    times: Vec<f64>,
+    #[pyo3(attribute)]
+    frequency: f64,
+}
+
+impl PySpeed {
+    fn profile(&self) -> Result<SpeedProfile, GearError> {
+        SpeedProfile::from_rpm(&self.kind, &self.rpm, &self.times, self.frequency)
+    }
+}
+
+/// The profile, or a constant `pinion_speed` (rad/s) for None.
+fn profile_or(py: Python<'_>, speed: Option<PySpeed>, pinion_speed: f64) -> PyResult<SpeedProfile> {
+    match speed {
+        Some(s) => s.profile().map_err(|e| to_py(py, e)),
+        None if pinion_speed.is_finite() && pinion_speed > 0.0 => Ok(SpeedProfile::Constant(pinion_speed)),
+        None => Err(to_py(py, GearError::parameter("pinion_speed", pinion_speed, "a finite number > 0 (rad/s)"))),
+    }
+}
+
+/// Checks a speed profile's ranges (the dataclass calls it when built).
+#[pyfunction]
+pub fn check_speed(py: Python<'_>, speed: PySpeed) -> PyResult<()> {
+    speed.profile().map(|_| ()).map_err(|e| to_py(py, e))
+}
+
+/// Nominal pinion angle Theta(t) (rad) and speed Omega(t) (rad/s) at the times `t` (s) of
+/// `speed`, or of a constant `pinion_speed` for None.
+#[pyfunction]
+#[pyo3(signature = (speed, pinion_speed, t))]
+pub fn speed_profile_at<'py>(
+    py: Python<'py>,
+    speed: Option<PySpeed>,
+    pinion_speed: f64,
+    t: Vec<f64>,
+) -> PyResult<(Bound<'py, numpy::PyArray1<f64>>, Bound<'py, numpy::PyArray1<f64>>)> {
+    let p = profile_or(py, speed, pinion_speed)?;
+    let angle: Vec<f64> = t.iter().map(|&x| p.theta(x)).collect();
+    let omega: Vec<f64> = t.iter().map(|&x| p.omega(x)).collect();
+    Ok((angle.into_pyarray(py), omega.into_pyarray(py)))
+}
+
+/// The times (s) at which the nominal pinion angle reaches each of `angles` (rad): the
+/// exact inverse of Theta (closed-form roots, or safeguarded Newton for the sinusoid).
+#[pyfunction]
+#[pyo3(signature = (speed, pinion_speed, angles))]
+pub fn speed_time_at<'py>(py: Python<'py>, speed: Option<PySpeed>, pinion_speed: f64, angles: Vec<f64>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let p = profile_or(py, speed, pinion_speed)?;
+    Ok(angles.iter().map(|&a| p.time_at(a)).collect::<Vec<f64>>().into_pyarray(py))
 }
 
 /// Reads one case into the kernel's `Case` and checks what can be checked before running
@@ -99,6 +162,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
         factor => Some(Decimation { factor, samples: c.count }),
     };
     let contact = c.system.contact(&c.pinion, &c.wheel)?;
+    let speed = c.speed.as_ref().map(PySpeed::profile).transpose()?;
     let s = &c.sampling;
     let case = Case {
         pinion: c.pinion.spec(),
@@ -112,6 +176,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
         method,
         memory_limit: c.memory_limit,
         decimation,
+        speed,
     };
     batch::check_memory(&case)?;
     case.sampling.end()?;

@@ -8,6 +8,7 @@ from .batch import simulate_many
 from .curve import PairStiffnessCurve
 from .response import COORDINATES, SIGNALS, Response, load
 from .simulation import simulate
+from .speed import SpeedProfile
 from .system import System
 
-__all__ = ["System", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "load", "COORDINATES", "SIGNALS"]
+__all__ = ["System", "SpeedProfile", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "load", "COORDINATES", "SIGNALS"]

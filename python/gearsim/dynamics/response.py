@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,10 +11,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import _core
 from .. import _validate as v
 from ..errors import FileFormatError, ParameterError, ParameterTypeError, SignalNotKeptError, ValidityWarning
 from ..stiffness.crack import Crack
 from ..stiffness.mesh import MeshStiffness
+from .speed import SpeedProfile
 from .system import System
 
 if TYPE_CHECKING:
@@ -123,6 +126,10 @@ class Response:
         How the record was sampled (``output=`` of :func:`gearsim.simulate`).
     arrays : dict
         The record's arrays (:data:`ARRAYS`) as kept: a matrix holds the kept columns only.
+    speed : SpeedProfile or None
+        The nominal speed profile of the run (``speed=`` of :func:`gearsim.simulate`); None:
+        constant ``system.pinion_speed``. :attr:`pinion_angle` and :meth:`tachometer` give
+        the nominal rotation the perturbation angles are measured from.
     """
 
     t: np.ndarray
@@ -143,6 +150,7 @@ class Response:
     outputs: tuple[str, ...] | None = None
     output: str = "points"
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    speed: SpeedProfile | None = None
 
     def _not_kept(self, name: str) -> SignalNotKeptError:
         kept = tuple(self.outputs or ())
@@ -214,6 +222,43 @@ class Response:
             raise self._not_kept("dte")
         return self.mesh_deflection
 
+    @property
+    def pinion_angle(self) -> np.ndarray:
+        """Nominal pinion angle Theta(t_k) at the samples (rad): the integral of the speed
+        profile from t = 0, Omega t at constant speed. The pinion's angle is this plus
+        ``theta_p``."""
+        return _core.speed_profile_at(self.speed, self.system.pinion_speed, np.asarray(self.t, dtype=float))[0]
+
+    def tachometer(self, pulses_per_revolution: int = 1, shaft: str = "pinion") -> np.ndarray:
+        """Times (s) of a tachometer's pulses within the record, ``t[0] <= t <= t[-1]``.
+
+        Pulse j is at the exact root of Theta(t) = 2 pi j / ppr (``shaft="wheel"``:
+        rho Theta(t) = 2 pi j / ppr, rho = Z1 / Z2), found by the closed-form inverse of the
+        nominal angle (safeguarded Newton for a sinusoidal profile), not interpolated from
+        samples; j = 0 is the pulse at t = 0. The nominal rotation is used, not the
+        perturbed one (theta_p is a few mrad at most).
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> r = gearsim.simulate(gearsim.System.paper(), duration=0.1)
+        >>> r.tachometer(2)[:3]  # 2400 rev/min: a pulse every 12.5 ms
+        array([0.    , 0.0125, 0.025 ])
+        """
+        ppr = v.integer("pulses_per_revolution", pulses_per_revolution, 1)
+        v.choice("shaft", shaft, ("pinion", "wheel"))
+        if len(self.t) == 0:
+            return np.empty(0)
+        pair = self.system.pair
+        per_pulse = 2.0 * np.pi / ppr
+        if shaft == "wheel":  # Theta = 2 pi j Z2 / (ppr Z1)
+            per_pulse = per_pulse * pair.wheel.teeth / pair.pinion.teeth
+        ends = _core.speed_profile_at(self.speed, self.system.pinion_speed, np.array([self.t[0], self.t[-1]], dtype=float))[0]
+        # each target from its own j, never accumulated
+        j = np.arange(math.ceil(ends[0] / per_pulse - 1e-12), math.floor(ends[1] / per_pulse + 1e-12) + 1)
+        times = _core.speed_time_at(self.speed, self.system.pinion_speed, j * per_pulse)
+        return times[(times >= self.t[0] - 1e-12 * max(abs(self.t[0]), 1e-300)) & (times <= self.t[-1] * (1 + 1e-15))]
+
     def signal(self, name: str) -> np.ndarray:
         """A named signal: a coordinate, ``*_vel``, ``*_acc``, or a mesh quantity."""
         return getattr(self, name)
@@ -228,6 +273,7 @@ class Response:
         out["outputs"] = None if self.outputs is None else list(self.outputs)
         out["system"] = self.system.to_dict()
         out["crack"] = None if self.crack is None else self.crack.to_dict()
+        out["speed"] = None if self.speed is None else self.speed.to_dict()
         return out
 
     def save(self, path: str | Path) -> Path:
@@ -254,6 +300,7 @@ class Response:
             method=self.method,
             outputs=self.outputs,
             output=self.output,
+            speed=self.speed,
         )
 
     def plot(self, signal: str = "y_p_acc", ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
@@ -331,6 +378,7 @@ def _from_record(rec: Any) -> Response | MeshStiffness:
             outputs=None if meta.get("outputs") is None else tuple(meta["outputs"]),  # absent before outputs=
             output=meta.get("output", "points"),  # absent from older files, which were point samples or unmarked
             arrays={k: arrays[k] for k in ARRAYS if k in arrays},
+            speed=None if meta.get("speed") is None else SpeedProfile.from_dict(meta["speed"]),  # absent before speed=
         )
     except KeyError as e:
         raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None

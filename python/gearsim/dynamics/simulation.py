@@ -14,6 +14,7 @@ from .. import _validate as v
 from ..stiffness.crack import Crack
 from ..stiffness.geometry import Gear
 from ..errors import ParameterError, ParameterTypeError
+from .speed import SpeedProfile
 from .system import System
 from .response import ARRAYS, STATE_SCALE, Outputs, Response, outputs_of
 
@@ -35,6 +36,7 @@ def simulate(
     max_steps: int = 100_000_000,
     initial_state: np.ndarray | None = None,
     outputs: str | tuple[str, ...] | None = None,
+    speed: SpeedProfile | None = None,
 ) -> Response:
     """Simulate the 8-DOF gear pair and sample it at t_k = k / fs.
 
@@ -99,6 +101,13 @@ def simulate(
         these (a long run of one signal takes about 1/14 of the memory of a full record, whose
         28 signals and time take 232 bytes a sample); the values are bit for bit those of
         a full run.
+    speed : SpeedProfile, optional
+        A varying nominal pinion speed (it replaces ``system.pinion_speed``): the model is
+        integrated about the nominal angle Theta(t), the mesh position follows it, the
+        nominal acceleration enters the equations and the motor supplies the torque that
+        accelerates the drive line (docs/dynamics.md §13). ``fs`` must then be at least twice
+        the highest mesh frequency. None (default), or a constant profile at the system's
+        speed, gives bit for bit the constant-speed record.
 
     Returns
     -------
@@ -123,7 +132,7 @@ def simulate(
     True
     """
     job = _prepare(system, duration, fs, crack, friction, backlash, rtol, atol, output, transient, method, max_steps,
-                   initial_state, outputs)
+                   initial_state, outputs, speed)
     return job.finish(_core.simulate(job))
 
 
@@ -162,6 +171,7 @@ class _Job:
     memory_limit: float
     sampling: _Sampling
     decimation: int
+    speed: SpeedProfile | None = None
 
     @property
     def pinion(self) -> Gear:
@@ -177,7 +187,7 @@ class _Job:
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
         return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
                         outputs=None if self.outputs is None else self.outputs.names, output=self.output,
-                        arrays=arrays, **out)
+                        arrays=arrays, speed=self.speed, **out)
 
 
 #: Sample counts are clamped here (about 6e13 s at 20 kHz): far above any memory limit, so
@@ -191,7 +201,7 @@ def _samples(x: float) -> int:
 
 def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=None, rtol=1e-8, atol=None,
              output="points", transient=0.0, method="auto", max_steps=100_000_000, initial_state=None,
-             outputs=None) -> _Job:
+             outputs=None, speed=None) -> _Job:
     """Validates :func:`simulate`'s arguments (same defaults) into a :class:`_Job`."""
     if not isinstance(system, System):
         raise ParameterTypeError(f"system must be a gearsim.System, got {type(system).__name__}")
@@ -211,7 +221,10 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         _core.check_system(system, system.pair.pinion, system.pair.wheel, crack)
     duration = v.positive("duration", duration, "s")
     fs = v.positive("fs", fs, "Hz")
-    f_mesh = system.mesh_frequency
+    if speed is not None and not isinstance(speed, SpeedProfile):
+        raise ParameterTypeError(f"speed must be a gearsim.SpeedProfile or None, got {type(speed).__name__}")
+    # the fastest mesh of the run sets the sampling it needs
+    f_mesh = system.mesh_frequency if speed is None else system.pair.mesh_frequency(speed.max_rpm)
     if fs < 2 * f_mesh:
         raise ParameterError(f"fs = {fs} is out of range: fs >= 2 x mesh frequency = {2 * f_mesh} Hz")
     transient = v.real("transient", transient, "a time >= 0 (s)")
@@ -248,7 +261,7 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         start = max(q * first - half, 0)
         sampling = _Sampling(q * fs, start, q * (first + count - 1) + half + 1 - start)
     job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept,
-               _memory.get_memory_limit(), sampling, q)
+               _memory.get_memory_limit(), sampling, q, speed)
     _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
     return job
 

@@ -1,0 +1,231 @@
+"""Speed profiles (docs/dynamics.md §13): the nominal angle against independent closed forms,
+its exact inverse, constant speed bit for bit today's record, a run-up whose mesh line
+follows the speed, the feed-forward, the tachometer, and bad input."""
+import math
+
+import numpy as np
+import pytest
+
+import gearsim
+from gearsim.errors import ParameterError, ParameterTypeError
+
+W = 2 * math.pi / 60  # rad/s per rev/min
+PAPER = gearsim.System.paper()
+
+
+# --- independent closed forms (spec realgears.md §8.1), written from the formulas -----------
+
+def ramp_theta(t, n0, n1, T):
+    w0, w1 = n0 * W, n1 * W
+    t = np.asarray(t, dtype=float)
+    inside = w0 * t + (w1 - w0) * t**2 / (2 * T)
+    after = (w0 + w1) * T / 2 + w1 * (t - T)
+    return np.where(t <= T, inside, after)
+
+
+def sine_theta(t, n, dn, f):
+    t = np.asarray(t, dtype=float)
+    return n * W * t + dn * W * (1 - np.cos(2 * np.pi * f * t)) / (2 * np.pi * f)
+
+
+def test_spec_test_vectors():
+    ramp = gearsim.SpeedProfile.ramp(600, 2400, 1.0)
+    assert abs(ramp.angle(1.0) - 50 * math.pi) <= 1e-12 * 50 * math.pi
+    sine = gearsim.SpeedProfile.sinusoidal(2400, 240, 2.0)
+    # 62.832 + 4.000 rad: 80 pi x 0.25 s plus 8 pi (1 - cos pi) / (4 pi)
+    assert abs(sine.angle(0.25) - (20 * math.pi + 4.0)) <= 1e-12 * 66.832
+    assert round(20 * math.pi, 3) == 62.832
+
+
+@pytest.mark.parametrize("profile, theta", [
+    (gearsim.SpeedProfile.ramp(600, 2400, 1.0), lambda t: ramp_theta(t, 600, 2400, 1.0)),
+    (gearsim.SpeedProfile.ramp(3000, 1000, 0.3), lambda t: ramp_theta(t, 3000, 1000, 0.3)),
+    (gearsim.SpeedProfile.sinusoidal(2400, 240, 2.0), lambda t: sine_theta(t, 2400, 240, 2.0)),
+    (gearsim.SpeedProfile.sinusoidal(1000, 900, 13.0), lambda t: sine_theta(t, 1000, 900, 13.0)),
+    (gearsim.SpeedProfile.table([0, 1.0, 2.0], [600, 2400, 2400]), lambda t: ramp_theta(t, 600, 2400, 1.0)),
+    (gearsim.SpeedProfile.constant(2400), lambda t: 2400 * W * np.asarray(t)),
+])
+def test_angle_matches_the_closed_form_and_inverts(profile, theta):
+    t = np.linspace(1e-3, 2.5, 2001)
+    got, want = profile.angle(t), theta(t)
+    # both sides are a few roundings of O(1) terms: 1e-12 relative is 4500 ulps of slack
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0)
+    # the inverse: targets k (2 pi / 25), each from k
+    x = np.arange(1, 5000) * (2 * np.pi / 25)
+    x = x[x <= want[-1]]
+    back = profile.angle(profile.time_at(x))
+    np.testing.assert_allclose(back, x, rtol=1e-12, atol=0)
+
+
+def test_table_between_knots_is_quadratic_and_holds_the_last_speed():
+    p = gearsim.SpeedProfile.table(np.array([0.0, 0.5, 1.5]), [1000, 2000, 500])
+    w = np.array([1000, 2000, 500]) * W
+    theta_knots = [0.0, 0.25 * (w[0] + w[1]), 0.25 * (w[0] + w[1]) + 0.5 * (w[1] + w[2])]
+    np.testing.assert_allclose(p.angle([0.0, 0.5, 1.5]), theta_knots, rtol=1e-14)
+    assert p.omega(3.0) == pytest.approx(500 * W, rel=1e-15)
+    assert p.angle(2.5) == pytest.approx(theta_knots[2] + w[2], rel=1e-14)
+    assert p.max_rpm == 2000 and p.initial_rpm == pytest.approx(1000, rel=1e-15)
+
+
+def _same_record(a, b):
+    for name in ("t", "states", "accelerations", "mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert a.stats == b.stats
+
+
+@pytest.mark.parametrize("system, kw", [
+    (PAPER, {}),
+    (PAPER, {"friction": 0.06, "backlash": 5e-6}),
+    # per-pair contact path (contact.rs boundaries)
+    (PAPER.replace(transmission_error=((0.5e-6, 1, 0.3),)), {}),
+])
+def test_constant_speed_is_todays_record_bit_for_bit(system, kw):
+    base = gearsim.simulate(system, duration=0.01, **kw)
+    none = gearsim.simulate(system, duration=0.01, speed=None, **kw)
+    const = gearsim.simulate(system, duration=0.01, speed=gearsim.SpeedProfile.constant(system.pinion_rpm), **kw)
+    _same_record(base, none)
+    _same_record(base, const)
+    # the nominal angle of a constant-speed record is Omega t
+    assert np.array_equal(base.pinion_angle, system.pinion_speed * base.t)
+
+
+@pytest.fixture(scope="module")
+def run_up():
+    profile = gearsim.SpeedProfile.ramp(1200, 2400, 0.2)
+    r = gearsim.simulate(PAPER, duration=0.25, fs=40000.0, speed=profile)
+    return profile, r
+
+
+def test_run_up_mesh_line_follows_the_speed(run_up):
+    """STFT ridge of y_p'' (Hann window of 10 ms, zero-padded 64x, the peak within +-15 % of
+    the expected mesh frequency refined by a parabola through the log magnitudes): within a
+    window the chirp is linear to first order and a symmetric window centres its peak on the
+    window-centre frequency, so the ridge reads Z1 Omega(t_c) / 2 pi; the chirp's curvature
+    and the parabola's bias are below 0.05 % here. The first 20 ms (start transient) are left
+    out."""
+    profile, r = run_up
+    fs, x = r.fs, r.y_p_acc
+    n = int(0.010 * fs)
+    win = np.hanning(n)
+    nfft = 64 * n
+    freqs = np.fft.rfftfreq(nfft, 1 / fs)
+    errors = []
+    for start in range(int(0.02 * fs), len(x) - n, n // 2):
+        seg = x[start:start + n]
+        spec = np.abs(np.fft.rfft((seg - seg.mean()) * win, nfft))
+        tc = r.t[start] + (n - 1) / (2 * fs)
+        expected = 25 * profile.omega(tc) / (2 * np.pi)
+        band = np.flatnonzero(np.abs(freqs - expected) < 0.15 * expected)
+        i = band[np.argmax(spec[band])]
+        a, b, c = np.log(spec[i - 1:i + 2])
+        peak = freqs[i] + 0.5 * (a - c) / (a - 2 * b + c) * (freqs[1] - freqs[0])
+        errors.append(abs(peak / expected - 1))
+    errors = np.array(errors)
+    assert len(errors) > 40
+    assert errors.max() < 0.005, errors.max()
+    # a constant-speed simulation would be off by up to 50 % in the same test: it can fail
+    assert 25 * profile.omega(0.2) / (2 * np.pi) == pytest.approx(1000.0)
+
+
+def test_feed_forward_keeps_the_rigid_mode_on_the_nominal_rotation(run_up):
+    """With the motor's feed-forward I_tot,p Omega' the rigid mode has no net torque: phi_p
+    stays bounded and its mean rate over whole mesh periods is the change of the elastic
+    twist over the window. That twist is set by the extra torque I_tot,p Omega' = 4.8 N m
+    (7.660e-3 kg m^2 x 628 rad/s^2) through the couplings and the mesh, a few 1e-4 rad; over
+    the 0.2 s of the ramp the mean rate is then below ~1e-2 rad/s. Without the feed-forward
+    the pinion would lag by Omega' t, a mean rate of -Omega' T / 2 = -63 rad/s."""
+    profile, r = run_up
+    acc = (profile.omega(0.1) - profile.omega(0.0)) / 0.1
+    assert acc == pytest.approx(1200 * W / 0.2, rel=1e-12)
+    theta = r.pinion_angle
+    mesh_angle = 2 * np.pi / 25
+    # whole mesh periods within the ramp, from the first sample to the last before 0.2 s
+    k = np.floor(theta / mesh_angle)
+    inside = r.t <= 0.2
+    i0 = 0
+    i1 = np.flatnonzero(inside & (k < k[inside].max()))[-1]
+    mean_rate = np.mean(r.theta_p_vel[i0:i1 + 1])
+    assert abs(mean_rate) < 1e-2, mean_rate
+    assert np.ptp(r.theta_p) < 2e-3
+    assert acc * 0.2 / 2 > 1000 * 1e-2  # the bound is over 1000x below the drift it guards against
+
+
+def test_tachometer_pulses_are_exact_roots(run_up):
+    profile, r = run_up
+    for ppr, shaft, per in [(1, "pinion", 2 * np.pi), (60, "pinion", 2 * np.pi / 60), (4, "wheel", 2 * np.pi / 4)]:
+        pulses = r.tachometer(ppr, shaft=shaft)
+        rho = 25 / 30 if shaft == "wheel" else 1.0
+        j = np.arange(len(pulses))
+        np.testing.assert_allclose(rho * profile.angle(pulses), j * per, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(rho * ramp_theta(pulses, 1200, 2400, 0.2), j * per, rtol=1e-12, atol=1e-12)
+        assert pulses[0] == 0.0 and pulses[-1] <= r.t[-1]
+        # the next pulse would lie beyond the record
+        assert rho * profile.angle(r.t[-1]) < (len(pulses)) * per
+    # 0.2 s ramp 20 -> 40 rev/s: 6 revolutions, then 40 rev/s for 0.05 s: 2 more
+    assert len(r.tachometer()) == 9
+    np.testing.assert_allclose(r.pinion_angle, ramp_theta(r.t, 1200, 2400, 0.2), rtol=1e-12, atol=1e-15)
+
+
+def test_constant_speed_tachometer_and_round_trip(tmp_path):
+    sine = gearsim.SpeedProfile.sinusoidal(2400, 240, 20.0)
+    r = gearsim.simulate(PAPER, duration=0.03, speed=sine, outputs=("y_p_acc",))
+    back = gearsim.load(r.save(tmp_path / "run.npz"))
+    assert back.speed == sine
+    assert back.rerun_arguments()["speed"] == sine
+    assert r.to_dict()["speed"] == sine.to_dict()
+    pulses = r.tachometer(100)
+    np.testing.assert_allclose(sine_theta(pulses, 2400, 240, 20.0), np.arange(len(pulses)) * 2 * np.pi / 100,
+                               rtol=1e-12, atol=1e-12)
+    plain = gearsim.simulate(PAPER, duration=0.1)
+    assert plain.speed is None and plain.to_dict()["speed"] is None
+    np.testing.assert_allclose(plain.tachometer(2), [0, 0.0125, 0.025, 0.0375, 0.05, 0.0625, 0.075, 0.0875],
+                               rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("build, name", [
+    (lambda: gearsim.SpeedProfile.constant(0), "rpm = 0.0"),
+    (lambda: gearsim.SpeedProfile.constant(-100), "rpm = -100.0"),
+    (lambda: gearsim.SpeedProfile.constant(math.nan), "rpm = nan"),
+    (lambda: gearsim.SpeedProfile.ramp(600, 0, 1.0), "end_rpm = 0.0"),
+    (lambda: gearsim.SpeedProfile.ramp(-1, 600, 1.0), "start_rpm = -1.0"),
+    (lambda: gearsim.SpeedProfile.ramp(600, 1200, 0.0), "duration = 0.0"),
+    (lambda: gearsim.SpeedProfile.ramp(600, 1200, math.inf), "duration = inf"),
+    (lambda: gearsim.SpeedProfile.sinusoidal(2400, 2400, 2.0), "amplitude_rpm = 2400.0"),
+    (lambda: gearsim.SpeedProfile.sinusoidal(2400, -1, 2.0), "amplitude_rpm = -1.0"),
+    (lambda: gearsim.SpeedProfile.sinusoidal(0, 0, 2.0), "mean_rpm = 0.0"),
+    (lambda: gearsim.SpeedProfile.sinusoidal(2400, 100, 0.0), "frequency = 0.0"),
+    (lambda: gearsim.SpeedProfile.sinusoidal(2400, 100, math.nan), "frequency = nan"),
+    (lambda: gearsim.SpeedProfile.table([0, 0.1, 0.1], [600, 900, 1200]), "times = 0.1"),
+    (lambda: gearsim.SpeedProfile.table([0, 0.2, 0.1], [600, 900, 1200]), "times = 0.1"),
+    (lambda: gearsim.SpeedProfile.table([0.1, 0.2], [600, 900]), "times = 0.1"),
+    (lambda: gearsim.SpeedProfile.table([0, 0.1], [600, 0]), "rpm = 0.0"),
+    (lambda: gearsim.SpeedProfile.table([0, 0.1], [600, -5]), "rpm = -5.0"),
+    (lambda: gearsim.SpeedProfile.table([0, math.nan], [600, 900]), "times = nan"),
+    (lambda: gearsim.SpeedProfile.table([0, 0.1, 0.2], [600, 900]), "times = 3"),
+])
+def test_bad_profiles_name_the_parameter(build, name):
+    with pytest.raises(ParameterError, match=f"^{name}.* is out of range" if "=" in name else name):
+        build()
+
+
+@pytest.mark.parametrize("build, name", [
+    (lambda: gearsim.SpeedProfile.constant("2400"), "rpm"),
+    (lambda: gearsim.SpeedProfile.ramp(600, None, 1.0), "end_rpm"),
+    (lambda: gearsim.SpeedProfile.ramp(600, 900, True), "duration"),
+    (lambda: gearsim.SpeedProfile.sinusoidal(2400, 10, "2"), "frequency"),
+    (lambda: gearsim.SpeedProfile.table("0 1", [600, 900]), "times"),
+    (lambda: gearsim.SpeedProfile.table([0, 1], 600), "rpm"),
+    (lambda: gearsim.SpeedProfile.table([0, 1], [600, "900"]), "rpm"),
+    (lambda: gearsim.simulate(PAPER, duration=0.001, speed=2400), "speed"),
+])
+def test_wrong_types_name_the_parameter(build, name):
+    with pytest.raises(ParameterTypeError, match=f"^{name} must be"):
+        build()
+
+
+def test_unknown_kind_and_sampling_of_the_fastest_mesh():
+    with pytest.raises(ParameterError, match="kind = 'spiral'"):
+        gearsim.SpeedProfile("spiral", (100.0,))
+    # a run-up to 6000 rev/min meshes at 2500 Hz: 4 kHz sampling is too slow
+    with pytest.raises(ParameterError, match="fs = 4000.0 is out of range"):
+        gearsim.simulate(PAPER, duration=0.01, fs=4000.0, speed=gearsim.SpeedProfile.ramp(600, 6000, 1.0))
