@@ -148,7 +148,7 @@ def test_tvms_at_samples_matches_the_stiffness_engine():
     (0.06, dict(rms=608.6, kurtosis=15.1, a1=224.0, a2=235.0, a3=208.6, x_rms=129.4, ax1=7.5, ax2=13.5, ax3=16.6)),
 ])
 def test_regression_anchors_of_the_rectangular_model(mu, anchors):
-    # docs/dynamics.md §13: rectangular TVMS (2.3e8 N/m per pair), 20 N m, balanced load,
+    # docs/dynamics.md §16: rectangular TVMS (2.3e8 N/m per pair), 20 N m, balanced load,
     # window 0.05-0.20 s, computed there with fixed-step RK4 (h = 1 us), which steps over the
     # stiffness jumps with O(h) error; 2.5 % covers that, a wrong sign or arm fails by far.
     s = PAPER.replace(tvms="rectangular", friction_coefficient=mu)
@@ -169,7 +169,7 @@ def test_regression_anchors_of_the_rectangular_model(mu, anchors):
 
 
 def test_static_transmission_error_level():
-    # docs/dynamics.md §13: mean deflection W <1/K> ~ 2.5 um at 20 N m for the rectangular model
+    # docs/dynamics.md §16: mean deflection W <1/K> ~ 2.5 um at 20 N m for the rectangular model
     r = gearsim.simulate(PAPER.replace(tvms="rectangular"), duration=HUNT, transient=0.05)
     assert r.dte.mean() == pytest.approx(2.50e-6, rel=0.02)
     assert np.ptp(r.dte) == pytest.approx(1.94e-6, rel=0.05)

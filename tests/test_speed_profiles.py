@@ -1,4 +1,4 @@
-"""Speed profiles (docs/dynamics.md §13): the nominal angle against independent closed forms,
+"""Speed profiles (docs/dynamics.md §16): the nominal angle against independent closed forms,
 its exact inverse, constant speed bit for bit today's record, a run-up whose mesh line
 follows the speed, the feed-forward, the tachometer, and bad input."""
 import math
@@ -97,23 +97,38 @@ def run_up():
 
 
 def test_run_up_mesh_line_follows_the_speed(run_up):
-    """STFT ridge of y_p'' (Hann window of 10 ms, zero-padded 64x, the peak within +-15 % of
-    the expected mesh frequency refined by a parabola through the log magnitudes): within a
-    window the chirp is linear to first order and a symmetric window centres its peak on the
-    window-centre frequency, so the ridge reads Z1 Omega(t_c) / 2 pi; the chirp's curvature
-    and the parabola's bias are below 0.05 % here. The first 20 ms (start transient) are left
-    out."""
+    """STFT ridge of the y_p acceleration through the run-up: Hann windows of 40 ms (hop
+    10 ms), zero-padded 64x, the peak within +-15 % of the expected mesh frequency refined by a
+    parabola through the log magnitudes. Within a window the chirp is linear to first order
+    and a symmetric window centres its peak on the window-centre frequency, so the ridge reads
+    Z1 Omega(t_c) / 2 pi; windows straddling the ramp's end (a kink) and the first 20 ms (start
+    transient) are left out.
+
+    The acceleration is taken as the y_p velocity's increment over each sample period times
+    fs, the acceleration averaged over the period (an integrating sensor): point samples of
+    y_p'' alias the mesh harmonics above fs/2 into the band, since y_p'' jumps at every pair
+    change and its harmonics decay only as 1/n (docs/integrator.md §8); at constant speed the
+    aliases land on mesh harmonics, but during a ramp they sweep across the mesh line (with
+    point samples the ridge is off by up to 9 % even at fs = 1 MHz). The period average
+    decays as 1/n^2 and leaves the mesh line on top.
+
+    Measured: at most 0.19 % off during the ramp, 0.01 % on the hold; the remaining error is
+    the interference of the start transient's torsional lines."""
     profile, r = run_up
-    fs, x = r.fs, r.y_p_acc
-    n = int(0.010 * fs)
+    fs = r.fs
+    x = np.diff(r.y_p_vel) * fs
+    t = r.t[:-1] + 0.5 / fs
+    n = int(0.040 * fs)
     win = np.hanning(n)
     nfft = 64 * n
     freqs = np.fft.rfftfreq(nfft, 1 / fs)
     errors = []
-    for start in range(int(0.02 * fs), len(x) - n, n // 2):
+    for start in range(int(0.02 * fs), len(x) - n, n // 4):
+        if t[start] < 0.2 < t[start + n - 1]:
+            continue
         seg = x[start:start + n]
         spec = np.abs(np.fft.rfft((seg - seg.mean()) * win, nfft))
-        tc = r.t[start] + (n - 1) / (2 * fs)
+        tc = t[start] + (n - 1) / (2 * fs)
         expected = 25 * profile.omega(tc) / (2 * np.pi)
         band = np.flatnonzero(np.abs(freqs - expected) < 0.15 * expected)
         i = band[np.argmax(spec[band])]
@@ -121,19 +136,21 @@ def test_run_up_mesh_line_follows_the_speed(run_up):
         peak = freqs[i] + 0.5 * (a - c) / (a - 2 * b + c) * (freqs[1] - freqs[0])
         errors.append(abs(peak / expected - 1))
     errors = np.array(errors)
-    assert len(errors) > 40
+    assert len(errors) >= 16
     assert errors.max() < 0.005, errors.max()
-    # a constant-speed simulation would be off by up to 50 % in the same test: it can fail
+    # a constant-speed mesh line would be off by up to 50 % here: the test can fail
     assert 25 * profile.omega(0.2) / (2 * np.pi) == pytest.approx(1000.0)
 
 
 def test_feed_forward_keeps_the_rigid_mode_on_the_nominal_rotation(run_up):
     """With the motor's feed-forward I_tot,p Omega' the rigid mode has no net torque: phi_p
-    stays bounded and its mean rate over whole mesh periods is the change of the elastic
-    twist over the window. That twist is set by the extra torque I_tot,p Omega' = 4.8 N m
-    (7.660e-3 kg m^2 x 628 rad/s^2) through the couplings and the mesh, a few 1e-4 rad; over
-    the 0.2 s of the ramp the mean rate is then below ~1e-2 rad/s. Without the feed-forward
-    the pinion would lag by Omega' t, a mean rate of -Omega' T / 2 = -63 rad/s."""
+    stays bounded and its mean rate over whole mesh periods is its elastic change over the
+    window divided by the window. The elastic part is of the order of the static mesh
+    deflection over the base radius, N / (K R_bp) = 940 N / (3.9e8 N/m x 23.5 mm) ~ 1e-4 rad
+    (the ramp adds 3-9 % to N), so over the 0.2 s ramp the mean rate is below
+    2 x 1e-4 rad / 0.2 s = 1e-3 rad/s (measured 3e-5 rad/s, phi_p within 5e-5 rad). Without
+    the feed-forward the pinion would lag by Omega' t^2 / 2, a mean rate of -Omega' T / 2 =
+    -63 rad/s."""
     profile, r = run_up
     acc = (profile.omega(0.1) - profile.omega(0.0)) / 0.1
     assert acc == pytest.approx(1200 * W / 0.2, rel=1e-12)
@@ -145,9 +162,9 @@ def test_feed_forward_keeps_the_rigid_mode_on_the_nominal_rotation(run_up):
     i0 = 0
     i1 = np.flatnonzero(inside & (k < k[inside].max()))[-1]
     mean_rate = np.mean(r.theta_p_vel[i0:i1 + 1])
-    assert abs(mean_rate) < 1e-2, mean_rate
-    assert np.ptp(r.theta_p) < 2e-3
-    assert acc * 0.2 / 2 > 1000 * 1e-2  # the bound is over 1000x below the drift it guards against
+    assert abs(mean_rate) < 1e-3, mean_rate
+    assert np.ptp(r.theta_p) < 2e-4
+    assert acc * 0.2 / 2 > 6e4 * 1e-3  # the bound is 6e4 times below the drift it guards against
 
 
 def test_tachometer_pulses_are_exact_roots(run_up):
@@ -161,8 +178,9 @@ def test_tachometer_pulses_are_exact_roots(run_up):
         assert pulses[0] == 0.0 and pulses[-1] <= r.t[-1]
         # the next pulse would lie beyond the record
         assert rho * profile.angle(r.t[-1]) < (len(pulses)) * per
-    # 0.2 s ramp 20 -> 40 rev/s: 6 revolutions, then 40 rev/s for 0.05 s: 2 more
-    assert len(r.tachometer()) == 9
+    # 0.2 s ramp 20 -> 40 rev/s: 6 revolutions, then 40 rev/s: pulses at 0.2 s and 0.225 s; the
+    # one at 0.25 s is a sample period past the record's last sample
+    assert len(r.tachometer()) == 8 and r.tachometer()[-1] == pytest.approx(0.225, rel=1e-14)
     np.testing.assert_allclose(r.pinion_angle, ramp_theta(r.t, 1200, 2400, 0.2), rtol=1e-12, atol=1e-15)
 
 

@@ -266,6 +266,37 @@ mod tests {
     }
 
     #[test]
+    fn a_constant_profile_is_the_constant_speed_run_bit_for_bit() {
+        let base = run_case(&case(20.0, 0.05), &|| false).unwrap().record;
+        let mut c = case(20.0, 0.05);
+        c.speed = Some(SpeedProfile::Constant(c.params.pinion_speed));
+        let same = run_case(&c, &|| false).unwrap().record;
+        assert_eq!(base.states, same.states);
+        assert_eq!(base.accelerations, same.accelerations);
+        assert_eq!(base.mesh_force, same.mesh_force);
+        assert_eq!(base.stats, same.stats);
+    }
+
+    #[test]
+    fn a_ramp_stays_on_the_nominal_rotation() {
+        // 1200 -> 2400 rev/min in 4 ms: Omega' = 31 400 rad/s^2, a feed-forward of 240 N m
+        let mut c = case(20.0, 0.0);
+        c.sampling.count = 200;
+        c.speed = Some(SpeedProfile::from_rpm("ramp", &[1200.0, 2400.0], &[0.004], 0.0).unwrap());
+        let out = run_case(&c, &|| false).unwrap();
+        let model = kernel::build_model(c.pinion, c.wheel, c.params, c.tvms, None).unwrap();
+        // I_tot,p = I_m + I_p + rho^2 (I_g + I_l) of the paper's inertias (spec: 7.660e-3 kg m^2)
+        assert!((model.feed_forward_inertia - 7.660e-3).abs() < 0.0005e-3, "{}", model.feed_forward_inertia);
+        // without the feed-forward phi_p would reach -Omega' t^2 / 2 = -0.25 rad by 4 ms; with
+        // it the pinion only twists elastically, by the 240 N m over the couplings (< 1e-2 rad)
+        let phi_p = out.record.states.iter().skip(1).step_by(16).fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(phi_p < 1e-2, "{phi_p}");
+        // mesh periods at 20 -> 40 rev/s over 4 ms plus 40 rev/s for 6 ms: 3 segments per period
+        // and the ramp's end: Theta(10 ms) / (2 pi / 25) = 7.5, so at least 22 segments
+        assert!(out.record.segments >= 22, "{}", out.record.segments);
+    }
+
+    #[test]
     fn cancelled_batch_starts_nothing() {
         let cases = vec![case(20.0, 0.0); 4];
         let out = simulate_many(&cases, &AtomicBool::new(true));

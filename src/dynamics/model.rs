@@ -91,7 +91,7 @@ pub struct GearModel {
     /// Per-pair contact (modifications, deviations, imposed transmission error); None runs
     /// the aggregate model.
     pub contact: Option<PairContact>,
-    /// A varying nominal speed (docs/dynamics.md §13); None rotates at `p.pinion_speed`, by
+    /// A varying nominal speed (docs/dynamics.md §16); None rotates at `p.pinion_speed`, by
     /// today's expressions exactly (a constant profile is turned into that speed).
     pub speed: Option<SpeedProfile>,
     /// rho = Z1 / Z2 and I_tot,p = I_m + I_p + rho^2 (I_g + I_l) (kg m^2): the nominal
@@ -299,7 +299,7 @@ impl GearModel {
         let inv = &self.inverse_inertia;
         // theta = Theta + phi: each rotational equation gains -I Omega' (rho Omega' on the
         // wheel side), and the motor supplies the feed-forward I_tot,p Omega' that keeps the
-        // rigid mode on the nominal rotation (docs/dynamics.md §13)
+        // rigid mode on the nominal rotation (docs/dynamics.md §16)
         let tm = p.motor_torque + self.feed_forward_inertia * acc;
         let acc_g = self.speed_ratio * acc;
         d[8] = (tm - tc1) * inv[0] - acc;

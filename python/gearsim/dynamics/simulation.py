@@ -105,7 +105,7 @@ def simulate(
         A varying nominal pinion speed (it replaces ``system.pinion_speed``): the model is
         integrated about the nominal angle Theta(t), the mesh position follows it, the
         nominal acceleration enters the equations and the motor supplies the torque that
-        accelerates the drive line (docs/dynamics.md §13). ``fs`` must then be at least twice
+        accelerates the drive line (docs/dynamics.md §16). ``fs`` must then be at least twice
         the highest mesh frequency. None (default), or a constant profile at the system's
         speed, gives bit for bit the constant-speed record.
 

@@ -1,4 +1,4 @@
-"""Nominal pinion speed against time: :class:`SpeedProfile` (docs/dynamics.md §13)."""
+"""Nominal pinion speed against time: :class:`SpeedProfile` (docs/dynamics.md §16)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ class SpeedProfile:
     simulation integrates about the nominal angle Theta(t) = integral of Omega from 0 to t,
     known in closed form: the mesh position follows Theta(t), the nominal acceleration
     Omega'(t) enters the equations and the motor supplies the torque that accelerates the
-    drive line (docs/dynamics.md §13). Internally the speed is in rad/s. The speed must stay
+    drive line (docs/dynamics.md §16). Internally the speed is in rad/s. The speed must stay
     above 0 everywhere.
 
     Attributes

@@ -305,7 +305,7 @@ def crack_growth(run: _Run, study: Study) -> None:
     ser = np.array([row["sideband_energy_ratio"] for row in rec])
     run.claims.append(Claim(
         "indicators_track_crack", [name],
-        "(Beyond the paper) Condition indicators grow with the crack (Mohammed et al. 2015; docs/dynamics.md §13).",
+        "(Beyond the paper) Condition indicators grow with the crack (Mohammed et al. 2015; docs/dynamics.md §16).",
         {"crack_length_m": study.values, "fm4": fm4, "sideband_energy_ratio": ser,
          "sidebands_m_s2": study.sidebands(3)},
         reproduced=bool(_increasing(study.sidebands(3)) and _increasing(ser)),
