@@ -146,7 +146,7 @@ def test_feed_forward_keeps_the_rigid_mode_on_the_nominal_rotation(run_up):
     """With the motor's feed-forward I_tot,p Omega' the rigid mode has no net torque: phi_p
     stays bounded and its mean rate over whole mesh periods is its elastic change over the
     window divided by the window. The elastic part is of the order of the static mesh
-    deflection over the base radius, N / (K R_bp) = 940 N / (3.9e8 N/m x 23.5 mm) ~ 1e-4 rad
+    deflection over the base radius, N / (K R_bp) = 940 N / (3.8e8 N/m x 23.5 mm) ~ 1e-4 rad
     (the ramp adds 3-9 % to N), so over the 0.2 s ramp the mean rate is below
     2 x 1e-4 rad / 0.2 s = 1e-3 rad/s (measured 3e-5 rad/s, phi_p within 5e-5 rad). Without
     the feed-forward the pinion would lag by Omega' t^2 / 2, a mean rate of -Omega' T / 2 =
@@ -165,6 +165,27 @@ def test_feed_forward_keeps_the_rigid_mode_on_the_nominal_rotation(run_up):
     assert abs(mean_rate) < 1e-3, mean_rate
     assert np.ptp(r.theta_p) < 2e-4
     assert acc * 0.2 / 2 > 6e4 * 1e-3  # the bound is 6e4 times below the drift it guards against
+
+
+@pytest.mark.parametrize("system", [PAPER, PAPER.replace(transmission_error=((0.3e-6, 1, 0.0),))])
+def test_stiffness_jumps_at_the_inverse_of_the_nominal_angle(system):
+    """Pairs enter at Theta = k 2 pi / Z1 and leave at (k + frac(eps)) 2 pi / Z1 (docs/integrator.md
+    §5): every jump of the sampled K lies between the two samples around a predicted time, and
+    every predicted time in the record has its jump (aggregate and per-pair paths)."""
+    profile = gearsim.SpeedProfile.sinusoidal(1800, 900, 15.0)
+    r = gearsim.simulate(system, duration=0.05, fs=40000.0, speed=profile, outputs=("mesh_stiffness",))
+    eps = system.pair.contact_ratio
+    mesh = 2 * np.pi / 25
+    last = profile.angle(r.t[-1]) / mesh
+    k = np.arange(0, int(last) + 1)
+    predicted = np.sort(np.concatenate([profile.time_at(k * mesh), profile.time_at((k + eps % 1) * mesh)]))
+    predicted = predicted[(predicted > r.t[0]) & (predicted <= r.t[-1])]
+    dk = np.abs(np.diff(r.mesh_stiffness))
+    jumps = np.flatnonzero(dk > 0.2 * dk.max())
+    # the interval (t_i, t_i+1] of each jump holds exactly one predicted time
+    slot = np.searchsorted(r.t, predicted, side="left") - 1
+    assert np.array_equal(np.unique(slot), jumps)
+    assert len(jumps) == len(predicted) > 50
 
 
 def test_tachometer_pulses_are_exact_roots(run_up):

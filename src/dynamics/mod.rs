@@ -9,3 +9,4 @@ pub mod params;
 pub mod record;
 pub mod simulate;
 pub mod speed;
+pub mod tvms;

@@ -37,6 +37,10 @@ pub struct Mode {
     pub rigid: [f64; MAX_PAIRS],
     /// Per-pair path only: the reliefs each pair slot lies in (`Separation::relief_mask`).
     pub relief: [u8; MAX_PAIRS],
+    /// The nominal acceleration Omega' of a piecewise-linear speed profile over the segment
+    /// (rad/s^2; 0 without a profile). Locked like the rest: Omega' jumps at the profile's
+    /// kinks, which are segment ends, and a stage landing on the end must see this side.
+    pub accel: f64,
 }
 
 /// Mesh quantities at one instant.
@@ -152,6 +156,7 @@ impl GearModel {
             state: [region; MAX_PAIRS],
             rigid: [0.0; MAX_PAIRS],
             relief: [0; MAX_PAIRS],
+            accel: self.speed.as_ref().map_or(0.0, |s| s.omega_dot(t)),
         };
         for j in 0..MAX_PAIRS {
             let s = self.contact_start + tau + j as f64 * self.base_pitch;
@@ -284,7 +289,7 @@ impl GearModel {
         // the nominal acceleration Omega' (0 at constant speed: x - 0 * y is x, bit for bit)
         let (acc, omega_g) = match &self.speed {
             None => (0.0, self.omega_g),
-            Some(s) => (s.omega_dot(t), s.omega(t) * self.r_p / self.r_g),
+            Some(s) => (s.segment_rate(t, mode.accel), s.omega(t) * self.r_p / self.r_g),
         };
         let tl = match p.load {
             Load::Balanced => self.load_torque,

@@ -189,6 +189,17 @@ impl SpeedProfile {
         }
     }
 
+    /// Omega'(t) within a segment whose Omega' was `locked` at its midpoint: the sinusoid's
+    /// rate is smooth and taken at t; the other profiles are linear in speed between kinks,
+    /// so their rate is constant on a segment and the locked value is exact up to its ends.
+    #[inline]
+    pub fn segment_rate(&self, t: f64, locked: f64) -> f64 {
+        match self {
+            SpeedProfile::Sinusoidal { .. } => self.omega_dot(t),
+            _ => locked,
+        }
+    }
+
     /// Theta(t) = integral of Omega from 0 to t (rad), closed form.
     pub fn theta(&self, t: f64) -> f64 {
         match self {
