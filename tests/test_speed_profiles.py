@@ -212,6 +212,8 @@ def test_constant_speed_tachometer_and_round_trip(tmp_path):
     assert back.speed == sine
     assert back.rerun_arguments()["speed"] == sine
     assert r.to_dict()["speed"] == sine.to_dict()
+    again = gearsim.simulate(**back.rerun_arguments())
+    assert np.array_equal(again.y_p_acc, r.y_p_acc)
     pulses = r.tachometer(100)
     np.testing.assert_allclose(sine_theta(pulses, 2400, 240, 20.0), np.arange(len(pulses)) * 2 * np.pi / 100,
                                rtol=1e-12, atol=1e-12)
