@@ -236,7 +236,7 @@ class Response:
         rho Theta(t) = 2 pi j / ppr, rho = Z1 / Z2), found by the closed-form inverse of the
         nominal angle (safeguarded Newton for a sinusoidal profile), not interpolated from
         samples; j = 0 is the pulse at t = 0. The nominal rotation is used, not the
-        perturbed one (theta_p is a few mrad at most).
+        perturbed one (theta_p is ~1e-4 rad).
 
         Examples
         --------
