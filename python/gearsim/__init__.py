@@ -15,7 +15,7 @@ Examples
 from __future__ import annotations
 
 from ._core import __version__
-from .dynamics import PairStiffnessCurve, Response, System, load, simulate, simulate_many
+from .dynamics import PairStiffnessCurve, Response, SpeedProfile, System, load, simulate, simulate_many
 from .errors import GearsimError
 from .features import Features
 from .signal import (
@@ -92,6 +92,7 @@ __all__ = [
     "design_tip_relief",
     "harris_map",
     "System",
+    "SpeedProfile",
     "PairStiffnessCurve",
     "simulate",
     "simulate_many",

@@ -8,6 +8,7 @@ use super::model::State;
 use super::params::DynamicsParams;
 pub use super::simulate::CaseError;
 use super::simulate::{self as kernel, Method, Record, Sampling, Tvms};
+use super::speed::SpeedProfile;
 use crate::error::GearError;
 use crate::options::options;
 use crate::signal::tfr;
@@ -44,6 +45,9 @@ pub struct Case {
     /// Set when the caller filters the record and keeps every `factor`-th sample (the
     /// measured chain: integrated at `factor` times the output rate).
     pub decimation: Option<Decimation>,
+    /// A varying nominal pinion speed; None (or a constant profile, which replaces
+    /// `params.pinion_speed`) runs at constant speed, bit for bit as without it.
+    pub speed: Option<SpeedProfile>,
 }
 
 /// The caller's low-pass filtering and decimation of a record.
@@ -100,7 +104,22 @@ pub fn check_memory(case: &Case) -> Result<(), GearError> {
 /// Builds the model and integrates one case; `cancel` is polled once per step.
 pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseError> {
     check_memory(case)?;
-    let mut model = kernel::build_model(case.pinion, case.wheel, case.params, case.tvms, case.crack)?;
+    // the model's constant speed is the profile's initial one (its period averages, the
+    // plausibility checks); a constant profile is that speed and nothing else
+    let mut params = case.params;
+    let speed = match &case.speed {
+        None => None,
+        Some(SpeedProfile::Constant(w)) => {
+            params.pinion_speed = *w;
+            None
+        }
+        Some(s) => {
+            params.pinion_speed = s.initial();
+            Some(s.clone())
+        }
+    };
+    let mut model = kernel::build_model(case.pinion, case.wheel, params, case.tvms, case.crack)?;
+    model.set_speed(speed);
     let geometry = crate::stiffness::geometry::PairGeometry::new(case.pinion, case.wheel)?;
     model.attach_contact(&geometry, case.contact.clone())?;
     let z0 = case.initial_state.unwrap_or_else(|| kernel::static_state(&model));
@@ -169,6 +188,7 @@ mod tests {
             method: MethodChoice::Auto,
             memory_limit: 1e9,
             decimation: None,
+            speed: None,
         }
     }
 
@@ -243,6 +263,37 @@ mod tests {
         assert!(matches!(run_case(&c, &|| false), Err(CaseError::Model(GearError::Parameter { .. }))));
         c.sampling.first = 1 << 53;
         assert!(matches!(run_case(&c, &|| false), Err(CaseError::Model(GearError::Parameter { .. }))));
+    }
+
+    #[test]
+    fn a_constant_profile_is_the_constant_speed_run_bit_for_bit() {
+        let base = run_case(&case(20.0, 0.05), &|| false).unwrap().record;
+        let mut c = case(20.0, 0.05);
+        c.speed = Some(SpeedProfile::Constant(c.params.pinion_speed));
+        let same = run_case(&c, &|| false).unwrap().record;
+        assert_eq!(base.states, same.states);
+        assert_eq!(base.accelerations, same.accelerations);
+        assert_eq!(base.mesh_force, same.mesh_force);
+        assert_eq!(base.stats, same.stats);
+    }
+
+    #[test]
+    fn a_ramp_stays_on_the_nominal_rotation() {
+        // 1200 -> 2400 rev/min in 4 ms: Omega' = 31 400 rad/s^2, a feed-forward of 240 N m
+        let mut c = case(20.0, 0.0);
+        c.sampling.count = 200;
+        c.speed = Some(SpeedProfile::from_rpm("ramp", &[1200.0, 2400.0], &[0.004], 0.0).unwrap());
+        let out = run_case(&c, &|| false).unwrap();
+        let model = kernel::build_model(c.pinion, c.wheel, c.params, c.tvms, None).unwrap();
+        // I_tot,p = I_m + I_p + rho^2 (I_g + I_l) of the paper's inertias (spec: 7.660e-3 kg m^2)
+        assert!((model.feed_forward_inertia - 7.660e-3).abs() < 0.0005e-3, "{}", model.feed_forward_inertia);
+        // without the feed-forward phi_p would reach -Omega' t^2 / 2 = -0.25 rad by 4 ms; with
+        // it the pinion only twists elastically, by the 240 N m over the couplings (< 1e-2 rad)
+        let phi_p = out.record.states.iter().skip(1).step_by(16).fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(phi_p < 1e-2, "{phi_p}");
+        // mesh periods at 20 -> 40 rev/s over 4 ms plus 40 rev/s for 6 ms: 3 segments per period
+        // and the ramp's end: Theta(10 ms) / (2 pi / 25) = 7.5, so at least 22 segments
+        assert!(out.record.segments >= 22, "{}", out.record.segments);
     }
 
     #[test]

@@ -8,3 +8,5 @@ pub mod model;
 pub mod params;
 pub mod record;
 pub mod simulate;
+pub mod speed;
+pub mod tvms;

@@ -6,8 +6,8 @@ use super::curve::StiffnessCurve;
 use super::model::{GearModel, Mode, State};
 pub use super::record::{Outputs, Record};
 use super::params::{DynamicsParams, FrictionSplit, LeverRadius, Load};
+pub use super::tvms::{Tvms, TvmsModel};
 use crate::error::{GearError, Result};
-use crate::options::options;
 use crate::ode::dop853::Dop853;
 use crate::ode::radau::Radau;
 use crate::ode::{OdeError, Options, SegmentSolver};
@@ -17,67 +17,6 @@ use crate::stiffness::mesh::PairModel;
 use crate::stiffness::quadrature::GaussLegendre;
 use crate::stiffness::tooth::RootModel;
 use nalgebra::SVector;
-
-options! {
-    /// Which stiffness model `Tvms` is, by name (the data it carries aside).
-    pub enum TvmsModel as "tvms" {
-        PotentialEnergy = "potential_energy",
-        Rectangular = "rectangular",
-        Constant = "constant",
-    }
-}
-
-/// Where the pair stiffness comes from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Tvms {
-    /// The potential-energy engine (stiffness module).
-    PotentialEnergy(RootModel),
-    /// A constant per-pair stiffness (Chaari's square-wave idealisation; tests).
-    Rectangular(f64),
-    /// A constant mesh stiffness equal to the healthy potential-energy mean (the linear
-    /// time-invariant reference model: natural frequencies, energy and rest tests).
-    Constant(RootModel),
-}
-
-impl Tvms {
-    /// The model `kind` with the root model of the potential-energy engine and the pair
-    /// stiffness of the rectangular model (N/m, checked whichever model is chosen, so a bad
-    /// value cannot wait for the day the model is switched).
-    pub fn new(kind: TvmsModel, root: RootModel, rectangular_pair_stiffness: f64) -> Result<Self> {
-        let k = rectangular_pair_stiffness;
-        if !(k.is_finite() && k > 0.0) {
-            return Err(GearError::parameter("rectangular_pair_stiffness", k, "a finite number > 0 (N/m)"));
-        }
-        Ok(match kind {
-            TvmsModel::PotentialEnergy => Tvms::PotentialEnergy(root),
-            TvmsModel::Rectangular => Tvms::Rectangular(k),
-            TvmsModel::Constant => Tvms::Constant(root),
-        })
-    }
-
-    pub fn kind(&self) -> TvmsModel {
-        match self {
-            Tvms::PotentialEnergy(_) => TvmsModel::PotentialEnergy,
-            Tvms::Rectangular(_) => TvmsModel::Rectangular,
-            Tvms::Constant(_) => TvmsModel::Constant,
-        }
-    }
-
-    /// Only the potential-energy engine models a cracked tooth: the rectangular and constant
-    /// models have no tooth geometry to crack. Every path that combines a crack with a
-    /// stiffness model (simulate, simulate_many, the stiffness curve, the Python checks)
-    /// goes through here.
-    pub fn check_crack(&self, crack: Option<&CrackSpec>) -> Result<()> {
-        match (self.kind(), crack) {
-            (TvmsModel::PotentialEnergy, _) | (_, None) => Ok(()),
-            (kind, Some(_)) => Err(GearError::Unsupported {
-                name: TvmsModel::PARAMETER,
-                value: kind.name(),
-                reason: format!("has no crack model: a crack needs tvms = '{}'", TvmsModel::PotentialEnergy.name()),
-            }),
-        }
-    }
-}
 
 /// Typical magnitudes of the 16 states (rad, m, rad/s, m/s): atol = rtol * scale gives the
 /// reference tolerances at rtol = 1e-10 (docs/integrator.md §9).
@@ -150,7 +89,12 @@ pub fn build_model(
             1.0 / params.wheel_mass,
         ],
         contact: None,
+        speed: None,
+        speed_ratio: g.pinion.spec.teeth as f64 / g.wheel.spec.teeth as f64,
+        feed_forward_inertia: 0.0,
     };
+    let rho = model.speed_ratio;
+    model.feed_forward_inertia = params.motor_inertia + ip + rho * rho * (ig + params.load_inertia);
     let (mean, loss) = period_averages(&model);
     model.mean_stiffness = mean;
     model.constant_mesh = matches!(tvms, Tvms::Constant(_));
@@ -181,7 +125,8 @@ pub fn breakpoint_fractions(model: &GearModel) -> Vec<f64> {
     f
 }
 
-/// Healthy mean mesh stiffness over a mesh period, and the quasi-static friction torque loss
+/// Healthy mean mesh stiffness over a mesh period (at constant speed: both are averages over
+/// the positions of a mesh period, which a varying speed does not change), and the quasi-static friction torque loss
 /// referred to the pinion, Delta T_f = mu (1 + rho) <sum |N_i| |s_i - s_P|> with N = T_m / R_p
 /// (docs/dynamics.md §6), both integrated exactly on the smooth pieces of the period.
 fn period_averages(model: &GearModel) -> (f64, f64) {
@@ -221,7 +166,7 @@ fn period_averages(model: &GearModel) -> (f64, f64) {
 }
 
 fn clone_shallow(m: &GearModel) -> GearModel {
-    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, ..*m }
+    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, speed: None, ..*m }
 }
 
 /// Static equilibrium at the mean stiffness without friction forces (docs/dynamics.md §10); the
@@ -480,6 +425,11 @@ fn run<S: SegmentSolver<16>>(
     let t_stop = k_end as f64 / fs;
     let mesh_time = model.base_pitch / (model.rb_p * model.p.pinion_speed);
     let fractions = breakpoint_fractions(model);
+    // varying speed: breakpoint k + fraction is at Theta^-1((k + fraction) mesh angle), each
+    // from its own k (no accumulated round-off); Omega' jumps at the profile's kinks
+    let mesh_angle = model.base_pitch / model.rb_p;
+    let kinks = model.speed.as_ref().map_or(Vec::new(), |s| s.kinks());
+    let mut next_kink = 0usize;
     let next_k = std::cell::Cell::new(k_first);
     // time of the next sample, k / fs, kept alongside so the per-step test needs no division
     let next_t = std::cell::Cell::new(k_first as f64 / fs);
@@ -503,11 +453,20 @@ fn run<S: SegmentSolver<16>>(
                 idx = 0;
                 period += 1;
             }
-            tb = (period as f64 + fractions[idx]) * mesh_time;
+            tb = match &model.speed {
+                None => (period as f64 + fractions[idx]) * mesh_time,
+                Some(s) => s.time_at((period as f64 + fractions[idx]) * mesh_angle),
+            };
             if tb > t * (1.0 + 1e-15) + 1e-300 {
                 break;
             }
             idx += 1;
+        }
+        while next_kink < kinks.len() && kinks[next_kink] <= t * (1.0 + 1e-15) + 1e-300 {
+            next_kink += 1;
+        }
+        if next_kink < kinks.len() && kinks[next_kink] < tb {
+            tb = kinks[next_kink];
         }
         // A breakpoint within round-off of a sample time is moved onto it, so that the sample
         // reliably takes the right-hand limit (the new segment's mode).
