@@ -142,3 +142,49 @@ def test_imposed_te_at_constant_speed_is_a_mesh_harmonic():
     # below the first mesh mode (~5 kHz): between 0.5 a and 2 a, and nothing at 1 kHz
     assert 0.5 * a < line < 2.0 * a
     assert spec[np.argmin(abs(f - s.mesh_frequency))] < 1e-3 * line
+
+
+def test_tooth_errors_in_mm_are_warned():
+    with pytest.warns(ValidityWarning, match=r"pitch_position reaches .* more than 50 % of the module.*mm or um"):
+        gearsim.Gear(25, errors=gearsim.ToothErrors(single_pitch=0.013, seed=1), **COMMON)  # 13 mm
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gearsim.Gear(25, errors=gearsim.ToothErrors.iso1328(11, seed=1), **COMMON)
+
+
+def test_transmission_error_unit_slips_are_warned():
+    with pytest.warns(ValidityWarning, match=r"transmission_error amplitude = 0.005 m is more than 5 % of the module"):
+        gearsim.System.paper(transmission_error=((5e-3, 1.0, 0.0),))
+    with pytest.warns(ValidityWarning, match=r"transmission_error harmonic = 475.0 is the multiple of the mesh frequency"):
+        gearsim.System.paper(transmission_error=((1e-6, 475.0, 0.0),))
+
+
+def test_modification_dict_with_unknown_fields_is_named():
+    with pytest.raises(ParameterTypeError, match=r"modification has unknown fields \['tip'\]"):
+        gearsim.Gear(25, modification={"tip": 1e-6}, **COMMON)
+
+
+def _graded(grade, seed=0):
+    e = gearsim.ToothErrors.iso1328(grade, seed=seed)
+    return gearsim.System.paper(pair=gearsim.GearPair(gearsim.Gear(25, errors=e, **COMMON),
+                                                      gearsim.Gear(30, errors=e, **COMMON)))
+
+
+def test_tsa_residual_rises_with_the_iso_grade_and_a_seed_is_reproducible():
+    """One seed draws the same standard variates at every grade, scaled by the tolerances
+    (docs/manufacturing_errors.md), so the healthy pair's non-mesh vibration grows with the
+    grade. Measured 225, 322, 460, 646, 919, 1281 m/s^2 for grades 4-9: each step is 30-45 %,
+    far above any platform difference of a bit-reproducible integration."""
+    rms = []
+    for grade in range(4, 10):
+        s = _graded(grade)
+        r = gearsim.simulate(s, duration=0.15, transient=0.05)
+        a = gearsim.tsa(np.asarray(r.y_p_acc), r.fs, s.pinion_rotation_frequency)
+        d = gearsim.residual(a.average, r.fs, s.mesh_frequency, s.pinion_rotation_frequency)
+        rms.append(float(np.sqrt(np.mean(np.asarray(d.residual) ** 2))))
+    assert all(b > 1.1 * a for a, b in zip(rms, rms[1:])), rms
+    again = gearsim.simulate(_graded(6), duration=0.02)
+    first = gearsim.simulate(_graded(6), duration=0.02)
+    other = gearsim.simulate(_graded(6, seed=1), duration=0.02)
+    assert np.array_equal(np.asarray(again.states), np.asarray(first.states))
+    assert not np.array_equal(np.asarray(other.states), np.asarray(first.states))

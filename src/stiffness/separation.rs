@@ -163,21 +163,24 @@ impl ToothTable {
         Ok(())
     }
 
-    /// Deviations far above any real gear's (more than 5 % of the module: ISO 1328 grade 11
-    /// allows about 1 % of a 2 mm module per tooth), most likely mm or um given for m.
+    /// Deviations far above any real gear's, most likely mm or um given for m: profile
+    /// deviations above 5 % of the module (ISO 1328 grade 11 allows about 2 % on a 2 mm
+    /// module), pitch positions or runout above half the module (grade 11's cumulative pitch
+    /// on a 50 mm gear is 7 % of it).
     pub fn implausible(&self, module: f64) -> Vec<String> {
         let largest = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         let mut out = Vec::new();
-        for (name, v) in [
-            ("profile_slope", largest(&self.profile_slope)),
-            ("profile_form", largest(&self.profile_form)),
-            ("pitch_position", largest(&self.pitch_position)),
-            ("runout", self.runout.abs()),
+        for (name, v, share) in [
+            ("profile_slope", largest(&self.profile_slope), 0.05),
+            ("profile_form", largest(&self.profile_form), 0.05),
+            ("pitch_position", largest(&self.pitch_position), 0.5),
+            ("runout", self.runout.abs(), 0.5),
         ] {
-            if v > 0.05 * module {
+            if v > share * module {
                 out.push(format!(
-                    "{name} reaches {} m, more than 5 % of the module ({} m): tooth errors are micrometres (1e-6 m); were they given in mm or um?",
+                    "{name} reaches {} m, more than {} % of the module ({} m): tooth errors are micrometres (1e-6 m); were they given in mm or um?",
                     real(v),
+                    share * 100.0,
                     real(module)
                 ));
             }

@@ -71,6 +71,8 @@ class Gear:
       gears stay above 1e8) or above 1.5e12 Pa (diamond is 1.2e12);
     - the fillet-foundation fit of Sainsot et al. extrapolated (L*, M*, P*, Q* outside
       their fitted ranges): the warning gives the bore radii that bring it back.
+    - a relief amount above 5 % of the module, profile errors above 5 % or pitch positions or
+      runout above 50 % of it (micrometres given in mm or um).
 
     The bounds live in the kernel (``src/stiffness/geometry.rs``, ``PLAUSIBLE``;
     ``src/stiffness/fillet.rs``, ``FIT_RANGES``).
