@@ -1,5 +1,5 @@
 """Independent reference for the ISO 1328-1:2013 tolerances and the per-tooth error draws,
-written from docs/manufacturing_errors.md (and the realgears spec §4.1-4.2) without calling
+written from docs/manufacturing_errors.md §2-4 and ISO 1328-1:2013 clause 5 without calling
 the kernel.
 
 - The tolerances are evaluated in exact decimal arithmetic (40 digits), so a decimal tie such

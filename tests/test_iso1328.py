@@ -1,4 +1,4 @@
-"""ISO 1328-1:2013 tolerances (docs/manufacturing_errors.md §2): the realgears spec's table for
+"""ISO 1328-1:2013 tolerances (docs/manufacturing_errors.md §2): the tolerances of
 the paper gears, the published unit-test vector, clause 5.2.3's rounding (half up on the decimal
 value), the exact step factor, the scope, and an exact-decimal reference over a grid."""
 
@@ -15,7 +15,7 @@ MM = 1e-3
 U = 2.0**-53  # unit round-off
 FIELDS = ("single_pitch", "total_pitch", "profile_slope", "profile_form", "total_profile", "runout")
 
-# realgears spec §4.1, rounded, um: f_pT / F_pT / f_HalphaT / f_falphaT / F_alphaT / F_rT
+# ISO 1328-1:2013 formulas (5)-(9) evaluated and rounded by hand (docs/manufacturing_errors.md §2), um: f_pT / F_pT / f_HalphaT / f_falphaT / F_alphaT / F_rT
 PAPER = {
     4: ("4.1 12 3.4 4.3 5.5 11", "4.1 13 3.4 4.3 5.5 11"),
     5: ("6 17 4.9 6 8 16", "6 18 4.9 6 8 16"),

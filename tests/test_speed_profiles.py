@@ -13,7 +13,7 @@ W = 2 * math.pi / 60  # rad/s per rev/min
 PAPER = gearsim.System.paper()
 
 
-# --- independent closed forms (spec realgears.md §8.1), written from the formulas -----------
+# --- independent closed forms (docs/dynamics.md §16), written from the formulas -----------
 
 def ramp_theta(t, n0, n1, T):
     w0, w1 = n0 * W, n1 * W

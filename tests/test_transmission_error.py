@@ -137,7 +137,7 @@ def assert_matches_reference(te: gearsim.TransmissionError, pair: gearsim.GearPa
 def test_unmodified_pair_matches_the_reference_and_the_spec(points_per_mesh):
     te = gearsim.static_transmission_error(PAPER, 20.0, points_per_mesh=points_per_mesh)
     assert_matches_reference(te, PAPER)
-    # spec realgears.md §5.2: 1.454 / 1.4577 um p-p and 2.389 / 2.3957 um mean on these grids
+    # docs/real_gears.md §7: 1.454 / 1.4577 um p-p and 2.389 / 2.3957 um mean on these grids
     # (the grid mean depends on where samples fall on the stiffness jump: 0.5 % bands)
     assert 1.454 * UM * 0.995 <= te.peak_to_peak <= 1.458 * UM * 1.005
     assert 2.389 * UM * 0.995 <= te.mean <= 2.396 * UM * 1.005
@@ -155,7 +155,7 @@ def test_relieved_pairs_match_the_reference(make, shape, amount):
     te = gearsim.static_transmission_error(pair, 20.0)
     assert_matches_reference(te, pair)
     if amount == 10 * UM and make is gearsim.ToothModification.long and shape == "linear":
-        # realgears.md §5.2: each pair carries alone for part of its double zone
+        # docs/real_gears.md §7: each pair carries alone for part of its double zone
         alone = (te.load_share == 0.0) & (te.pinion_tooth >= 0)
         assert alone.any()
 
@@ -171,7 +171,7 @@ def test_root_relief_and_mixed_gears_match_the_reference():
 def test_long_linear_relief_reference_numbers():
     pair = relieved(PAPER, gearsim.ToothModification.long(PAPER, 3 * UM))
     te = gearsim.static_transmission_error(pair, 20.0)
-    # realgears.md §5.2: 0.173 um (independent) to 0.1768 um (this grid), +-5 %
+    # docs/real_gears.md §7: 0.173 um (independent) to 0.1768 um (this grid), +-5 %
     assert 0.173 * UM * 0.95 <= te.peak_to_peak <= 0.177 * UM * 1.05
     assert 3.293 * UM * 0.995 <= te.mean <= 3.293 * UM * 1.005
 
@@ -181,7 +181,7 @@ def test_load_share_at_entry():
     k0, k1 = gearsim.pair_stiffness(PAPER, s).total
     te = gearsim.static_transmission_error(PAPER, 20.0)
     assert close(te.load_share[0, 0], k0 / (k0 + k1), 1e-12)
-    assert abs(te.load_share[0, 0] - 0.4133) < 5e-4  # realgears.md §5.2
+    assert abs(te.load_share[0, 0] - 0.4133) < 5e-4  # docs/real_gears.md §7
     # 3 um long relief: the entering pair stands open by C_a, its partner (at the highest
     # point of single contact) by 0; F / k1 = 3.313 um > C_a, so both carry, with
     # delta = (F + k0 C_a) / (k0 + k1). The spec's 0.0666 is k0 (F/k1 - C_a) / F, the share
@@ -237,8 +237,8 @@ def test_runout_is_a_uniform_shift_with_unchanged_shares():
     # exact runouts (F_r, phase): eccentricities 2 and 1 um
     pair = with_errors(PAPER, pinion=dict(runout=(4 * UM, 0.3)), wheel=dict(runout=(2 * UM, 1.1)))
     tp, tw = pair.pinion.error_table, pair.wheel.error_table
-    if any(np.any(np.asarray(a) != 0) for t in (tp, tw) for a in (t.profile_slope, t.profile_form, t.pitch_position)):
-        pytest.skip("ToothErrors(runout=...) also drew other deviations")
+    # runout only: every other deviation is zero
+    assert not any(np.any(np.asarray(a) != 0) for t in (tp, tw) for a in (t.profile_slope, t.profile_form, t.pitch_position))
     te = gearsim.static_transmission_error(pair, 20.0, revolution=True)
     ideal = gearsim.static_transmission_error(PAPER, 20.0, revolution=True)
     shift = tp.runout * np.sin(te.angle + tp.runout_phase) + tw.runout * np.sin(te.angle * 25 / 30 + tw.runout_phase)

@@ -1,7 +1,7 @@
 //! Nominal speed profiles of the pinion: Omega(t) (rad/s), its rate, the nominal angle
 //! Theta(t) = integral of Omega from 0 in closed form, and the exact inverse Theta^-1 that
 //! places the mesh breakpoints and the tachometer pulses (docs/dynamics.md §16, spec
-//! realgears.md §8.1). Pure: no pyo3.
+//! docs/dynamics.md §16). Pure: no pyo3.
 //!
 //! Every profile is piecewise smooth in t; its kinks (ramp end, table knots) are where
 //! Omega' jumps, which the integrator must see as breakpoints.

@@ -355,7 +355,7 @@ mod tests {
         for i in 0..200 {
             assert!((double.te[i] / te.te[i] - 2.0).abs() < 1e-14);
         }
-        // the spec's numbers for this k(s) and grid (realgears.md §5.2), within 0.5 %
+        // the numbers of docs/real_gears.md §7 for this k(s) and grid (docs/real_gears.md §7), within 0.5 %
         assert!((te.peak_to_peak() / 1.4577e-6 - 1.0).abs() < 5e-3, "{}", te.peak_to_peak());
         assert!((te.mean() / 2.3957e-6 - 1.0).abs() < 5e-3, "{}", te.mean());
         assert!((te.force - 851.34).abs() < 0.01);
@@ -377,7 +377,7 @@ mod tests {
         let delta = (te.force + k[0] * 3e-6) / (k[0] + k[1]);
         assert!((te.te[0] / delta - 1.0).abs() < 1e-12, "{} vs {delta}", te.te[0]);
         assert!((te.load_share[0] - k[0] * (delta - 3e-6) / te.force).abs() < 1e-9, "{}", te.load_share[0]);
-        // realgears.md §5.2: p-p 0.1768 um on this grid (0.173 independently): 5 %
+        // docs/real_gears.md §7: p-p 0.1768 um on this grid (0.173 independently): 5 %
         assert!((te.peak_to_peak() / 0.1768e-6 - 1.0).abs() < 0.05, "{}", te.peak_to_peak());
         for i in 0..200 {
             let sum: f64 = te.load_share[2 * i..2 * i + 2].iter().sum();
