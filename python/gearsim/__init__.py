@@ -37,6 +37,8 @@ from .signal import (
     tsa,
 )
 from .stiffness import (
+    BrokenTooth,
+    ChippedTooth,
     Crack,
     CrackGeometry,
     ErrorTable,
@@ -47,6 +49,7 @@ from .stiffness import (
     Iso6336Stiffness,
     MeshStiffness,
     PairStiffness,
+    Spall,
     ToothModification,
     ToothErrors,
     iso1328_tolerances,
@@ -75,6 +78,9 @@ __all__ = [
     "GearPair",
     "Crack",
     "CrackGeometry",
+    "Spall",
+    "ChippedTooth",
+    "BrokenTooth",
     "MeshStiffness",
     "PairStiffness",
     "Iso6336Stiffness",

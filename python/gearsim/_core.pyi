@@ -19,6 +19,7 @@ __all__ = [
     "tsa",
     "build_profile",
     "check_crack",
+    "check_fault",
     "check_frequencies",
     "check_gear",
     "check_modification",
@@ -115,6 +116,15 @@ class _CrackLike(Protocol):
     @property
     def measured_from(self) -> str: ...
 
+class _FaultLike(Protocol):
+    # a Spall, ChippedTooth or BrokenTooth; the sizes a kind does not have are absent
+    @property
+    def kind(self) -> str: ...
+    @property
+    def tooth(self) -> int: ...
+    @property
+    def gear(self) -> str: ...
+
 class _SystemLike(Protocol):
     @property
     def pinion_mass(self) -> float: ...
@@ -178,6 +188,9 @@ def check_frequencies(fs: float, mesh_frequency: float | None = None, rotation_f
 def check_gear(gear: _GearLike) -> list[str]: ...  # raises on a bad range; returns warnings
 def check_modification(modification: _ModificationLike) -> None: ...  # raises on a bad range or shape
 def check_crack(crack: _CrackLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None) -> None: ...
+def check_fault(
+    fault: _FaultLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None
+) -> list[str]: ...  # raises on a bad range; returns warnings
 def check_system(
     system: _SystemLike, pinion: _GearLike, wheel: _GearLike, crack: _CrackLike | None = None
 ) -> list[str]: ...  # raises on a bad option or range; returns warnings

@@ -7,6 +7,7 @@ use crate::dynamics::params::DynamicsParams;
 use crate::dynamics::simulate::Tvms;
 use crate::error::GearError;
 use crate::stiffness::crack::{CrackSpec, CrackedGear, MeasuredFrom, check_tooth};
+use crate::stiffness::faults::{FaultKind, FaultSpec};
 use crate::stiffness::geometry::{GearSpec, check_teeth};
 use crate::stiffness::separation::{GearSurface, Modification, ToothTable};
 use pyo3::prelude::*;
@@ -169,6 +170,48 @@ impl PyCrack {
     pub fn spec(&self) -> Result<CrackSpec, GearError> {
         self.spec_on(None)
     }
+}
+
+/// `gearsim.Spall`, `ChippedTooth` or `BrokenTooth`, told apart by their `kind`; the sizes
+/// a kind does not have are absent.
+#[derive(FromPyObject)]
+pub struct PyFault {
+    #[pyo3(attribute)]
+    kind: String,
+    #[pyo3(attribute)]
+    tooth: i64,
+    #[pyo3(attribute)]
+    gear: String,
+    #[pyo3(attribute, default)]
+    position: f64,
+    #[pyo3(attribute, default)]
+    length: f64,
+    #[pyo3(attribute, default)]
+    width: f64,
+    #[pyo3(attribute, default)]
+    depth: f64,
+    #[pyo3(attribute, default)]
+    height: f64,
+}
+
+impl PyFault {
+    /// The fault as the kernel reads it, its pair-free ranges checked.
+    pub fn spec(&self) -> Result<FaultSpec, GearError> {
+        let kind = match self.kind.as_str() {
+            "spall" => FaultKind::Spall { position: self.position, length: self.length, width: self.width, depth: self.depth },
+            "chipped_tooth" => FaultKind::Chip { height: self.height },
+            "broken_tooth" => FaultKind::Broken,
+            other => return Err(GearError::choice("fault", other, &["spall", "chipped_tooth", "broken_tooth"])),
+        };
+        let f = FaultSpec { gear: self.gear.parse()?, tooth: self.tooth, kind };
+        f.validate()?;
+        Ok(f)
+    }
+}
+
+/// A list of faults as the kernel reads it.
+pub fn fault_specs(list: &[PyFault]) -> Result<Vec<FaultSpec>, GearError> {
+    list.iter().map(PyFault::spec).collect()
 }
 
 #[derive(FromPyObject)]

@@ -22,7 +22,7 @@ mod _core {
     #[pymodule_export]
     use super::dynamics::{check_case, check_speed, check_system, pair_stiffness_curve, simulate, simulate_many, speed_profile_at, speed_time_at};
     #[pymodule_export]
-    use super::stiffness::{check_crack, check_gear, check_modification, check_tooth_errors, crack_geometry, gear_geometry, iso1328, iso6336, mesh_stiffness, pair_geometry, pair_stiffness, tooth_error_table};
+    use super::stiffness::{check_crack, check_fault, check_gear, check_modification, check_tooth_errors, crack_geometry, gear_geometry, iso1328, iso6336, mesh_stiffness, pair_geometry, pair_stiffness, tooth_error_table};
 
     #[allow(non_upper_case_globals)]
     #[pymodule_export]

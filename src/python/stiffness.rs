@@ -4,10 +4,11 @@
 //! (Python checks only the types; valid but implausible values come back as warnings that
 //! Python emits as `ValidityWarning`s at the caller's line); the kernels check again when they
 //! run, and their errors map onto `gearsim.errors`.
-use super::args::{PyCrack, PyGear, PyModification};
+use super::args::{PyCrack, PyFault, PyGear, PyModification};
 use super::errors::to_py;
 use super::runtime::{internal, rows};
 use crate::error::GearError;
+use crate::stiffness::faults::FaultSet;
 use crate::stiffness::fillet::{self, FilletFoundation};
 use crate::stiffness::geometry::{GearGeometry, PairGeometry};
 use crate::stiffness::iso6336 as iso;
@@ -194,6 +195,23 @@ pub fn check_crack(py: Python<'_>, crack: PyCrack, pinion: Option<PyGear>, wheel
         _ => None,
     };
     crack.spec_on(teeth).and_then(|c| c.validate()).map_err(|e| to_py(py, e))
+}
+
+/// Checks a fault's ranges; with the pair's gears, also its tooth and its place on the flank.
+#[pyfunction]
+#[pyo3(signature = (fault, pinion=None, wheel=None))]
+pub fn check_fault(py: Python<'_>, fault: PyFault, pinion: Option<PyGear>, wheel: Option<PyGear>) -> PyResult<Vec<String>> {
+    let run = || -> Result<Vec<String>, GearError> {
+        let spec = fault.spec()?;
+        if let (Some(p), Some(w)) = (&pinion, &wheel) {
+            let (ps, ws) = (p.checked_spec()?, w.checked_spec()?);
+            let g = crate::stiffness::geometry::PairGeometry::new(ps, ws)?;
+            FaultSet::new(&g, ps.face_width.min(ws.face_width), &[spec])?;
+        }
+        let module = pinion.as_ref().map_or(f64::INFINITY, |p| p.spec().module);
+        Ok(FaultSet::implausible(&[spec], module))
+    };
+    run().map_err(|e| to_py(py, e))
 }
 
 /// Checks one tooth modification's ranges and shape (those that need no gear pair).

@@ -1,6 +1,7 @@
 //! Time-varying mesh stiffness of a spur-gear pair by the potential-energy method.
 pub mod crack;
 pub mod draws;
+pub mod faults;
 pub mod fillet;
 pub mod geometry;
 pub mod iso1328;

@@ -5,6 +5,7 @@ tolerances (Rust kernels in ``src/stiffness``)."""
 from __future__ import annotations
 
 from .crack import Crack, CrackGeometry
+from .faults import BrokenTooth, ChippedTooth, Spall
 from .geometry import Gear, GearPair
 from .iso6336 import Iso6336Stiffness, iso6336_stiffness
 from .modification import ToothModification
@@ -12,7 +13,7 @@ from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair
 from .tooth_errors import ErrorTable, Iso1328Tolerances, ToothErrors, iso1328_tolerances
 from .transmission_error import HarrisMap, TransmissionError, design_tip_relief, harris_map, static_transmission_error
 
-__all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
+__all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "Spall", "ChippedTooth", "BrokenTooth", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
            "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothModification", "ToothErrors", "ErrorTable",
            "Iso1328Tolerances", "iso1328_tolerances", "TransmissionError", "HarrisMap", "static_transmission_error",
            "design_tip_relief", "harris_map"]
