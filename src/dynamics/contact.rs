@@ -4,9 +4,10 @@
 //! transmission error). The aggregate model of `model.rs` (K(t) f(u)) is the special case of
 //! no separations and stays the code path for it, bit for bit.
 
-use super::model::{GearModel, MAX_PAIRS, MeshState, Mode, State};
+use super::model::{GearModel, MAX_ELEMENTS, MAX_PAIRS, MeshState, Mode, State};
 use super::params::{DeadZone, DynamicsParams, FrictionSplit, MeshDamping};
 use crate::error::{GearError, Result};
+use crate::stiffness::faults::{FaultSet, FaultSpec};
 use crate::stiffness::geometry::PairGeometry;
 use crate::stiffness::separation::{GearSurface, Separation};
 
@@ -73,11 +74,17 @@ pub struct ContactInput {
     pub pinion: GearSurface,
     pub wheel: GearSurface,
     pub transmission_error: Vec<Harmonic>,
+    /// Spalls, chipped and broken teeth (the crack is `Case::crack`).
+    pub faults: Vec<FaultSpec>,
 }
 
 impl ContactInput {
-    pub const IDEAL: ContactInput =
-        ContactInput { pinion: GearSurface::IDEAL, wheel: GearSurface::IDEAL, transmission_error: Vec::new() };
+    pub const IDEAL: ContactInput = ContactInput {
+        pinion: GearSurface::IDEAL,
+        wheel: GearSurface::IDEAL,
+        transmission_error: Vec::new(),
+        faults: Vec::new(),
+    };
 }
 
 /// What the per-pair right-hand side needs beyond the aggregate model.
@@ -91,13 +98,13 @@ pub struct PairContact {
 }
 
 impl PairContact {
-    /// Checks the input against the pair; `None` when nothing separates the teeth (the
-    /// aggregate path then runs).
-    pub fn new(g: &PairGeometry, input: ContactInput) -> Result<Option<PairContact>> {
+    /// Checks the input against the pair; `None` when nothing separates the teeth and
+    /// `needed` is false (the aggregate path then runs).
+    pub fn new(g: &PairGeometry, input: ContactInput, needed: bool) -> Result<Option<PairContact>> {
         Harmonic::check(&input.transmission_error)?;
         let separation = Separation::new(g, input.pinion, input.wheel)?;
         let te: Vec<Harmonic> = input.transmission_error.into_iter().filter(|h| h.amplitude != 0.0).collect();
-        if separation.is_none() && te.is_empty() {
+        if separation.is_none() && te.is_empty() && !needed {
             return Ok(None);
         }
         let (z1, z2) = (g.pinion.spec.teeth as f64, g.wheel.spec.teeth as f64);
@@ -144,24 +151,42 @@ struct Boundaries {
     coast_rate: f64,
 }
 
-/// The per-pair contact of `input` on pair `g` with parameters `p`, every range checked;
-/// None for ideal teeth without an imposed transmission error.
-pub fn resolve(p: &DynamicsParams, g: &PairGeometry, input: ContactInput) -> Result<Option<PairContact>> {
-    let contact = PairContact::new(g, input)?;
+/// The per-pair contact of `input` on pair `g` with parameters `p`, and its faults, every
+/// range checked. The contact is None for ideal teeth without an imposed transmission error
+/// or a spall (a pit is a strip with its own separation); chipped and broken teeth alone
+/// only cut the pairs' stiffness and keep the aggregate path.
+pub fn resolve(p: &DynamicsParams, g: &PairGeometry, input: ContactInput) -> Result<(Option<PairContact>, Option<FaultSet>)> {
+    let width = g.pinion.spec.face_width.min(g.wheel.spec.face_width);
+    let faults = FaultSet::new(g, width, &input.faults)?;
+    let pits = faults.as_ref().is_some_and(FaultSet::has_pits);
+    let contact = PairContact::new(g, input, pits)?;
     if contact.is_some() && p.deadzone == DeadZone::Torsional {
         return Err(GearError::Unsupported {
             name: DeadZone::PARAMETER,
             value: DeadZone::Torsional.name(),
-            reason: "is the paper's aggregate form, without per-pair contact: use deadzone_on = 'full' with tooth modifications, deviations or a transmission error".into(),
+            reason: "is the paper's aggregate form, without per-pair contact: use deadzone_on = 'full' with tooth modifications, deviations, a transmission error or a spall".into(),
         });
     }
-    Ok(contact)
+    // a pit doubles its pair's strips; every pair may hold one at once
+    let pairs = (g.contact_ratio.ceil() as usize).min(MAX_PAIRS);
+    if pits && 2 * pairs > MAX_ELEMENTS {
+        return Err(GearError::Unsupported {
+            name: "faults",
+            value: "Spall",
+            reason: format!(
+                "on a pair with contact ratio {:.3}: up to {pairs} pairs each split in two strips exceed the {MAX_ELEMENTS} the kernel tracks",
+                g.contact_ratio
+            ),
+        });
+    }
+    Ok((contact, faults))
 }
 
 impl GearModel {
-    /// Checks the contact input and attaches it (the model then runs the per-pair path).
+    /// Checks the contact input and its faults and attaches them (with a separation the
+    /// model runs the per-pair path).
     pub fn attach_contact(&mut self, g: &PairGeometry, input: ContactInput) -> Result<()> {
-        self.contact = resolve(&self.p, g, input)?;
+        (self.contact, self.faults) = resolve(&self.p, g, input)?;
         Ok(())
     }
 
@@ -172,7 +197,7 @@ impl GearModel {
     }
 
     #[inline(always)]
-    fn boundaries(&self, c: &PairContact, t: f64, z: &State, mode: &Mode, out: &mut [Boundaries; MAX_PAIRS]) {
+    fn boundaries(&self, c: &PairContact, t: f64, z: &State, mode: &Mode, out: &mut [Boundaries; MAX_ELEMENTS]) {
         // nominal angle and speed: Omega t and Omega at constant speed, Theta(t) and Omega(t)
         let (theta, omega) = self.nominal(t);
         let travel = self.travel(t);
@@ -181,20 +206,23 @@ impl GearModel {
         let b = self.p.backlash;
         let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
         let du = self.r_p * z[9] - self.r_g * z[10] - z[13] + z[15];
-        for j in 0..mode.pairs {
+        for e in 0..mode.elements {
+            let j = mode.parent[e] as usize;
             let s = self.contact_start + travel - (mode.n - j as i64) as f64 * self.base_pitch;
             let (tp, tw) = self.teeth_of(mode.n - j as i64);
-            let r = mode.rigid[j] + ec;
+            let r = mode.rigid[e] + ec;
             let (flank, d_flank, relief, d_relief) = match &c.separation {
                 Some(sep) => {
-                    let (p, dp) = sep.flank_in(tp, tw, s, mode.relief[j]);
-                    let (q, dq) = sep.relief_in(s, mode.relief[j]);
+                    let (p, dp) = sep.flank_in(tp, tw, s, mode.relief[e]);
+                    let (q, dq) = sep.relief_in(s, mode.relief[e]);
                     (p, dp, q, dq)
                 }
                 None => (0.0, 0.0, 0.0, 0.0),
             };
-            out[j] = Boundaries {
-                drive: u - r - flank - b,
+            // a pit lies `depth` below the drive flank; the back flank is intact
+            let drive = u - r - flank - b;
+            out[e] = Boundaries {
+                drive: if self.faults.is_some() { drive - mode.depth[e] } else { drive },
                 drive_rate: du - dec - d_flank * s_dot,
                 coast: u - r + relief + b,
                 coast_rate: du - dec + d_relief * s_dot,
@@ -205,11 +233,11 @@ impl GearModel {
     /// The event functions of the per-pair path: two per pair slot, drive and back side.
     pub fn pair_gaps(&self, t: f64, z: &State, mode: &Mode, g: &mut [f64]) {
         let Some(c) = &self.contact else { return };
-        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_PAIRS];
+        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_ELEMENTS];
         self.boundaries(c, t, z, mode, &mut bd);
-        for j in 0..mode.pairs {
-            g[2 * j] = bd[j].drive;
-            g[2 * j + 1] = bd[j].coast;
+        for e in 0..mode.elements {
+            g[2 * e] = bd[e].drive;
+            g[2 * e + 1] = bd[e].coast;
         }
     }
 
@@ -222,17 +250,17 @@ impl GearModel {
     /// transmission error moves every pair alike) all switch together (docs/real_gears.md §2.3).
     pub fn classify_pairs(&self, t: f64, z: &State, mode: &mut Mode) {
         let Some(c) = &self.contact else { return };
-        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_PAIRS];
+        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_ELEMENTS];
         self.boundaries(c, t, z, mode, &mut bd);
         // an event is located to a few ulps of t; the boundary there is its rate times that
         let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
-        let rate = bd[..mode.pairs].iter().map(|b| b.drive_rate.abs().max(b.coast_rate.abs())).fold(0.0, f64::max);
+        let rate = bd[..mode.elements].iter().map(|b| b.drive_rate.abs().max(b.coast_rate.abs())).fold(0.0, f64::max);
         let tol = 1e-12 * (u.abs() + self.p.backlash) + 64.0 * f64::EPSILON * t.abs() * rate;
-        for j in 0..mode.pairs {
-            let b = &bd[j];
+        for e in 0..mode.elements {
+            let b = &bd[e];
             let drive = b.drive > tol || (b.drive.abs() <= tol && b.drive_rate > 0.0);
             let coast = b.coast < -tol || (b.coast.abs() <= tol && b.coast_rate < 0.0);
-            mode.state[j] = if drive {
+            mode.state[e] = if drive {
                 1
             } else if coast {
                 -1
@@ -243,22 +271,28 @@ impl GearModel {
     }
 
     /// Mesh force, damping and friction of the per-pair path: N = sum_i N_i with
-    /// N_i = k_i f_i + c_i du_i (damping gated per pair), friction from each pair's own N_i.
+    /// N_i = k_i f_i + c_i du_i (damping gated per strip), friction from each strip's own
+    /// N_i. `k` and `s` are per pair slot; a strip takes its part of its pair's k.
     #[inline(always)]
     pub(super) fn mesh_per_pair(&self, c: &PairContact, t: f64, z: &State, mode: &Mode, k: &[f64; MAX_PAIRS], s: &[f64; MAX_PAIRS]) -> MeshState {
         let p = &self.p;
-        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_PAIRS];
+        let mut bd = [Boundaries { drive: 0.0, drive_rate: 0.0, coast: 0.0, coast_rate: 0.0 }; MAX_ELEMENTS];
         self.boundaries(c, t, z, mode, &mut bd);
-        // stiffness of the pairs the damping acts on: the closed ones, or all when not gated
+        let mut ke = [0.0; MAX_ELEMENTS];
+        for e in 0..mode.elements {
+            let j = mode.parent[e] as usize;
+            ke[e] = if self.faults.is_some() { k[j] * mode.fraction[e] } else { k[j] };
+        }
+        // stiffness of the strips the damping acts on: the closed ones, or all when not gated
         let mut k_closed = 0.0;
         let mut k_damped = 0.0;
-        for j in 0..mode.pairs {
-            let closed = mode.state[j] != 0;
+        for e in 0..mode.elements {
+            let closed = mode.state[e] != 0;
             if closed {
-                k_closed += k[j];
+                k_closed += ke[e];
             }
             if closed || !p.contact_gated_damping {
-                k_damped += k[j];
+                k_damped += ke[e];
             }
         }
         let law = match p.mesh_damping {
@@ -267,17 +301,17 @@ impl GearModel {
             MeshDamping::Sqrt => 2.0 * p.mesh_damping_ratio * (k_damped * self.equivalent_mass).sqrt(),
         };
         let per_stiffness = if k_damped > 0.0 { law / k_damped } else { 0.0 };
-        let mut n = [0.0; MAX_PAIRS];
+        let mut n = [0.0; MAX_ELEMENTS];
         let mut force = 0.0;
-        for j in 0..mode.pairs {
-            let (f, rate) = match mode.state[j] {
-                1 => (bd[j].drive, bd[j].drive_rate),
-                -1 => (bd[j].coast, bd[j].coast_rate),
-                _ => (0.0, bd[j].drive_rate),
+        for e in 0..mode.elements {
+            let (f, rate) = match mode.state[e] {
+                1 => (bd[e].drive, bd[e].drive_rate),
+                -1 => (bd[e].coast, bd[e].coast_rate),
+                _ => (0.0, bd[e].drive_rate),
             };
-            let damped = mode.state[j] != 0 || !p.contact_gated_damping;
-            n[j] = k[j] * f + if damped { per_stiffness * k[j] * rate } else { 0.0 };
-            force += n[j];
+            let damped = mode.state[e] != 0 || !p.contact_gated_damping;
+            n[e] = ke[e] * f + if damped { per_stiffness * ke[e] * rate } else { 0.0 };
+            force += n[e];
         }
         let deflection = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
         let mut out = MeshState { stiffness: k_closed, damping: law, deflection, force, ..Default::default() };
@@ -285,11 +319,15 @@ impl GearModel {
             let mu = p.friction_coefficient;
             let load = force.abs();
             let pairs = mode.pairs.max(1) as f64;
-            for j in 0..mode.pairs {
+            for e in 0..mode.elements {
+                let j = mode.parent[e] as usize;
+                // the equal and single splits share the load by pair: a pair's first strip
+                // takes its share
+                let first = e == 0 || mode.parent[e - 1] as usize != j;
                 let share = match p.friction_split {
-                    FrictionSplit::Stiffness => n[j].abs(),
-                    FrictionSplit::Equal => load / pairs,
-                    FrictionSplit::Single => f64::from(j == 0) * load,
+                    FrictionSplit::Stiffness => n[e].abs(),
+                    FrictionSplit::Equal => f64::from(first) * load / pairs,
+                    FrictionSplit::Single => f64::from(first && j == 0) * load,
                 };
                 let f = -mu * share * mode.sign[j];
                 out.friction += f;
@@ -300,4 +338,3 @@ impl GearModel {
         out
     }
 }
-

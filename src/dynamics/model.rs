@@ -12,12 +12,17 @@ use super::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
 use super::speed::SpeedProfile;
 use crate::ode::Rhs;
 use crate::stiffness::crack::CrackedGear;
+use crate::stiffness::faults::{FaultSet, Slices};
 use nalgebra::SVector;
 
 pub type State = SVector<f64, 16>;
 
 /// Most tooth pairs in contact at once (contact ratio below 4).
 pub const MAX_PAIRS: usize = 4;
+
+/// Most load-carrying strips of the per-pair path at once: a pair is one strip, or two
+/// when a spall splits its face width (docs/faults.md); two events each.
+pub const MAX_ELEMENTS: usize = 6;
 
 /// The discrete mode of a smooth segment: which pairs touch, which tooth state each has,
 /// the friction sign of each, and the backlash region. Locked per segment so that stages
@@ -31,12 +36,23 @@ pub struct Mode {
     pub sign: [f64; MAX_PAIRS],
     /// +1 drive-side contact, 0 inside the gap, -1 back-side contact.
     pub region: i8,
-    /// Per-pair path only: each pair slot's contact state (+1, 0, -1 as `region`) and the
+    /// Faults (docs/faults.md), aggregate path: the part of each pair slot's k that carries
+    /// (0 outside a chipped tooth's window or for a broken tooth; 1 without faults).
+    pub scale: [f64; MAX_PAIRS],
+    /// Per-pair path only: the load-carrying strips. Without faults there is one per pair
+    /// slot (element e is slot e); a spall splits its pair into an intact strip and a pit
+    /// strip, and a pair that carries nothing (a broken tooth) has none. Each has its pair
+    /// slot, its part of that pair's k and the pit depth added to its separation (m).
+    pub elements: usize,
+    pub parent: [u8; MAX_ELEMENTS],
+    pub fraction: [f64; MAX_ELEMENTS],
+    pub depth: [f64; MAX_ELEMENTS],
+    /// Per-pair path only: each element's contact state (+1, 0, -1 as `region`) and the
     /// pitch part of its separation (m).
-    pub state: [i8; MAX_PAIRS],
-    pub rigid: [f64; MAX_PAIRS],
-    /// Per-pair path only: the reliefs each pair slot lies in (`Separation::relief_mask`).
-    pub relief: [u8; MAX_PAIRS],
+    pub state: [i8; MAX_ELEMENTS],
+    pub rigid: [f64; MAX_ELEMENTS],
+    /// Per-pair path only: the reliefs each element lies in (`Separation::relief_mask`).
+    pub relief: [u8; MAX_ELEMENTS],
     /// The nominal acceleration Omega' of a piecewise-linear speed profile over the segment
     /// (rad/s^2; 0 without a profile). Locked like the rest: Omega' jumps at the profile's
     /// kinks, which are segment ends, and a stage landing on the end must see this side.
@@ -95,6 +111,8 @@ pub struct GearModel {
     /// Per-pair contact (modifications, deviations, imposed transmission error); None runs
     /// the aggregate model.
     pub contact: Option<PairContact>,
+    /// Spalls, chipped and broken teeth (docs/faults.md); None for none.
+    pub faults: Option<FaultSet>,
     /// A varying nominal speed (docs/dynamics.md §16); None rotates at `p.pinion_speed`, by
     /// today's expressions exactly (a constant profile is turned into that speed).
     pub speed: Option<SpeedProfile>,
@@ -153,9 +171,14 @@ impl GearModel {
             cracked: [false; MAX_PAIRS],
             sign: [0.0; MAX_PAIRS],
             region,
-            state: [region; MAX_PAIRS],
-            rigid: [0.0; MAX_PAIRS],
-            relief: [0; MAX_PAIRS],
+            scale: [1.0; MAX_PAIRS],
+            elements: 0,
+            parent: [0; MAX_ELEMENTS],
+            fraction: [1.0; MAX_ELEMENTS],
+            depth: [0.0; MAX_ELEMENTS],
+            state: [region; MAX_ELEMENTS],
+            rigid: [0.0; MAX_ELEMENTS],
+            relief: [0; MAX_ELEMENTS],
             accel: self.speed.as_ref().map_or(0.0, |s| s.omega_dot(t)),
         };
         for j in 0..MAX_PAIRS {
@@ -166,10 +189,24 @@ impl GearModel {
             mode.pairs += 1;
             mode.cracked[j] = self.holds_crack(n - j as i64);
             mode.sign[j] = if s >= self.pitch_point { 1.0 } else { -1.0 };
+            let (tp, tw) = self.teeth_of(n - j as i64);
+            // fault edges are breakpoints: the strips at the midpoint hold over the segment
+            let slices = self.faults.as_ref().map_or(Slices::HEALTHY, |f| f.slices(tp, tw, s));
+            mode.scale[j] = slices.intact;
             if let Some(c) = &self.contact {
-                let (tp, tw) = self.teeth_of(n - j as i64);
-                mode.rigid[j] = c.rigid(tp, tw);
-                mode.relief[j] = c.separation.as_ref().map_or(0, |sep| sep.relief_mask(s));
+                let rigid = c.rigid(tp, tw);
+                let relief = c.separation.as_ref().map_or(0, |sep| sep.relief_mask(s));
+                for (fraction, depth) in [(slices.intact, 0.0), (slices.pit, slices.depth)] {
+                    if fraction > 0.0 && mode.elements < MAX_ELEMENTS {
+                        let e = mode.elements;
+                        mode.parent[e] = j as u8;
+                        mode.fraction[e] = fraction;
+                        mode.depth[e] = depth;
+                        mode.rigid[e] = rigid;
+                        mode.relief[e] = relief;
+                        mode.elements += 1;
+                    }
+                }
             }
         }
         mode
@@ -213,6 +250,13 @@ impl GearModel {
             stiffness = self.mean_stiffness;
             k = [stiffness / mode.pairs as f64; MAX_PAIRS];
         }
+        if self.faults.is_some() && self.contact.is_none() {
+            stiffness = 0.0;
+            for j in 0..mode.pairs {
+                k[j] *= mode.scale[j];
+                stiffness += k[j];
+            }
+        }
         if let Some(c) = &self.contact {
             return self.mesh_per_pair(c, t, z, mode, &k, &s);
         }
@@ -243,6 +287,8 @@ impl GearModel {
             MeshDamping::Constant => self.c_mesh,
             MeshDamping::Sqrt => 2.0 * p.mesh_damping_ratio * (stiffness * self.equivalent_mass).sqrt(),
         };
+        // no tooth touches where a fault leaves no pair carrying (a broken tooth)
+        let in_contact = in_contact && (self.faults.is_none() || stiffness > 0.0);
         let gate = if in_contact || !p.contact_gated_damping { 1.0 } else { 0.0 };
         let force = stiffness * elastic + damping * du * gate;
         let mut out = MeshState { stiffness, damping, deflection: u, force, ..Default::default() };

@@ -89,6 +89,7 @@ pub fn build_model(
             1.0 / params.wheel_mass,
         ],
         contact: None,
+        faults: None,
         speed: None,
         speed_ratio: g.pinion.spec.teeth as f64 / g.wheel.spec.teeth as f64,
         feed_forward_inertia: 0.0,
@@ -116,6 +117,14 @@ pub fn breakpoint_fractions(model: &GearModel) -> Vec<f64> {
     if let Some(c) = &model.contact {
         // where a relief starts, the separation has a kink
         for s in c.kinks() {
+            let x = ((s - model.contact_start) / model.base_pitch).rem_euclid(1.0);
+            f.push(if x > 1.0 - 1e-12 { 0.0 } else { x });
+        }
+    }
+    if let Some(faults) = &model.faults {
+        // a fault's edges come once per revolution; every mesh period gets them (a
+        // breakpoint where nothing jumps costs one restart)
+        for s in faults.edges() {
             let x = ((s - model.contact_start) / model.base_pitch).rem_euclid(1.0);
             f.push(if x > 1.0 - 1e-12 { 0.0 } else { x });
         }
@@ -166,7 +175,7 @@ fn period_averages(model: &GearModel) -> (f64, f64) {
 }
 
 fn clone_shallow(m: &GearModel) -> GearModel {
-    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, speed: None, ..*m }
+    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, faults: None, speed: None, ..*m }
 }
 
 /// Static equilibrium at the mean stiffness without friction forces (docs/dynamics.md §10); the
@@ -177,9 +186,9 @@ pub fn static_state(model: &GearModel) -> State {
     let y_p = n0 / p.bearing_stiffness;
     let y_g = -n0 / p.bearing_stiffness;
     let mut dte = p.backlash + n0 / model.mean_stiffness + y_p - y_g;
-    if model.contact.is_some() {
-        // with separations the quasi-static deflection at t = 0 differs from N0 / K(0) by
-        // what the separations add (0 for ideal teeth)
+    if model.contact.is_some() || model.faults.is_some() {
+        // with separations or faults the quasi-static deflection at t = 0 differs from
+        // N0 / K(0) by what they add (0 for ideal teeth)
         dte += static_offset(model, n0);
     }
     let phi_g = -dte / model.r_g;
@@ -192,30 +201,43 @@ pub fn static_state(model: &GearModel) -> State {
     z
 }
 
-/// delta(0) - N0 / K(0): the quasi-static deflection of the pairs in contact at t = 0 with
-/// their separations, less that of ideal teeth.
+/// delta(0) - N0 / K(0): the quasi-static deflection of the strips in contact at t = 0
+/// with their separations and faults, less that of ideal teeth (K(0) the healthy pairs').
 fn static_offset(model: &GearModel, n0: f64) -> f64 {
+    use super::model::{MAX_ELEMENTS, MAX_PAIRS};
     let mode = model.mode_at(0.0, 1);
     let mut z = State::zeros();
-    let mut k = [0.0; super::model::MAX_PAIRS];
-    let mut e = [0.0; super::model::MAX_PAIRS];
-    let mut g = [0.0; 2 * super::model::MAX_PAIRS];
-    // at z = 0 and b = 0 the drive boundary is -e: evaluate it with the backlash removed
-    let b = model.p.backlash;
-    z[1] = b / model.r_p;
-    model.pair_gaps(0.0, &z, &mode, &mut g);
-    let mut total = 0.0;
+    let mut kp = [0.0; MAX_PAIRS];
     for j in 0..mode.pairs {
         let s = model.contact_start + model.travel(0.0) - (mode.n - j as i64) as f64 * model.base_pitch;
         let curve = match (&model.crack, mode.cracked[j]) {
             (Some((_, _, curve)), true) => curve,
             _ => &model.healthy,
         };
-        k[j] = curve.eval(s);
-        total += k[j];
-        e[j] = -g[2 * j];
+        kp[j] = curve.eval(s);
     }
-    let delta = crate::stiffness::separation::static_deflection(&k[..mode.pairs], &e[..mode.pairs], n0);
+    let mut k = [0.0; MAX_ELEMENTS];
+    let mut e = [0.0; MAX_ELEMENTS];
+    let mut total = 0.0;
+    let count = if model.contact.is_some() {
+        let mut g = [0.0; 2 * MAX_ELEMENTS];
+        // at z = 0 and b = 0 the drive boundary is -e: evaluate it with the backlash removed
+        z[1] = model.p.backlash / model.r_p;
+        model.pair_gaps(0.0, &z, &mode, &mut g);
+        for i in 0..mode.elements {
+            k[i] = kp[mode.parent[i] as usize] * mode.fraction[i];
+            e[i] = -g[2 * i];
+            total += kp[mode.parent[i] as usize] * f64::from(i == 0 || mode.parent[i - 1] != mode.parent[i]);
+        }
+        mode.elements
+    } else {
+        for j in 0..mode.pairs {
+            k[j] = kp[j] * mode.scale[j];
+            total += kp[j];
+        }
+        mode.pairs
+    };
+    let delta = crate::stiffness::separation::static_deflection(&k[..count], &e[..count], n0);
     if delta.is_finite() && total > 0.0 { delta - n0 / total } else { 0.0 }
 }
 
@@ -349,19 +371,21 @@ fn settle(state: i8, g: &mut [f64]) {
     }
 }
 
-/// Per-pair path: the pairs of `mode` that were in the previous segment keep their contact
-/// state; a pair entering contact takes the state its boundaries give at (t, z), so a
-/// relieved or separated pair can enter open (docs/real_gears.md §2).
+/// Per-pair path: the strips of `mode` that were in the previous segment keep their contact
+/// state; a strip entering contact (a pair entering, or a pit starting) takes the state its
+/// boundaries give at (t, z), so a relieved or separated pair can enter open
+/// (docs/real_gears.md §2). A strip is the same when its pair (mesh count) and its kind
+/// (intact or pit) are.
 fn carry_states(model: &GearModel, mode: &mut Mode, previous: Option<&Mode>, t: f64, z: &State) {
     let mut fresh = *mode;
     model.classify_pairs(t, z, &mut fresh);
-    for j in 0..mode.pairs {
-        let count = mode.n - j as i64;
+    for e in 0..mode.elements {
+        let count = mode.n - mode.parent[e] as i64;
+        let pit = mode.depth[e] > 0.0;
         let kept = previous.and_then(|p| {
-            let slot = p.n - count;
-            (slot >= 0 && (slot as usize) < p.pairs).then(|| p.state[slot as usize])
+            (0..p.elements).find(|&i| p.n - p.parent[i] as i64 == count && (p.depth[i] > 0.0) == pit).map(|i| p.state[i])
         });
-        mode.state[j] = kept.unwrap_or(fresh.state[j]);
+        mode.state[e] = kept.unwrap_or(fresh.state[e]);
     }
 }
 
@@ -478,9 +502,12 @@ fn run<S: SegmentSolver<16>>(
         let mut mode = model.mode_at(0.5 * (t + tb), region);
         if per_pair {
             carry_states(model, &mut mode, previous.as_ref(), t, &z);
-            let states = &mode.state[..mode.pairs];
+            let states = &mode.state[..mode.elements];
             rec.contact_lost |= states.iter().all(|&s| s == 0);
             rec.back_contact |= states.iter().any(|&s| s == -1);
+        } else if model.faults.is_some() {
+            // no pair carries: a broken tooth alone in the mesh
+            rec.contact_lost |= mode.scale[..mode.pairs].iter().all(|&x| x == 0.0);
         }
         rec.segments += 1;
         let kind = (idx + fractions.len() - 1) % fractions.len();
@@ -488,7 +515,7 @@ fn run<S: SegmentSolver<16>>(
             solver.set_step_size(first_steps[kind]);
         }
         let n_events = if per_pair {
-            2 * mode.pairs
+            2 * mode.elements
         } else if b > 0.0 {
             2
         } else {
@@ -509,7 +536,7 @@ fn run<S: SegmentSolver<16>>(
                         if per_pair {
                             model.pair_gaps(tt, y, &current, g);
                             if tt == t {
-                                for j in 0..current.pairs {
+                                for j in 0..current.elements {
                                     settle(current.state[j], &mut g[2 * j..2 * j + 2]);
                                 }
                             }
@@ -558,9 +585,9 @@ fn run<S: SegmentSolver<16>>(
                         }
                         // one event per boundary crossed: pairs switching together count
                         // each, drive to back (through a gap of no width) counts two
-                        let crossed: u64 = (0..mode.pairs).map(|k| (mode.state[k] - before[k]).unsigned_abs() as u64).sum();
+                        let crossed: u64 = (0..mode.elements).map(|k| (mode.state[k] - before[k]).unsigned_abs() as u64).sum();
                         rec.events += crossed.max(1);
-                        let states = &mode.state[..mode.pairs];
+                        let states = &mode.state[..mode.elements];
                         rec.contact_lost |= states.iter().all(|&s| s == 0);
                         rec.back_contact |= states.iter().any(|&s| s == -1);
                     } else {

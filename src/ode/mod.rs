@@ -164,8 +164,9 @@ pub(crate) fn report_step<const N: usize>(
 /// sign test alone.
 const EVENT_SUBDIVISIONS: usize = 4;
 
-/// Most event functions one segment watches (two per tooth pair in contact, four pairs).
-pub const MAX_EVENTS: usize = 8;
+/// Most event functions one segment watches (two per load-carrying strip, six strips:
+/// `dynamics::model::MAX_ELEMENTS`).
+pub const MAX_EVENTS: usize = 12;
 
 /// The earliest root of any event function that changes sign over the step (at its ends or
 /// between the interior check points), found by the Illinois variant of regula falsi on the

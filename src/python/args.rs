@@ -305,11 +305,12 @@ impl PySystem {
         Ok((p, tvms))
     }
 
-    /// The per-pair contact input of this system on these gears.
-    pub fn contact(&self, pinion: &PyGear, wheel: &PyGear) -> Result<ContactInput, GearError> {
+    /// The per-pair contact input of this system on these gears, with these faults.
+    pub fn contact(&self, pinion: &PyGear, wheel: &PyGear, faults: &[PyFault]) -> Result<ContactInput, GearError> {
         let transmission_error =
             self.transmission_error.iter().map(|&(amplitude, harmonic, phase)| Harmonic { amplitude, harmonic, phase }).collect();
-        let te = ContactInput { pinion: pinion.surface()?, wheel: wheel.surface()?, transmission_error };
+        let faults = fault_specs(faults)?;
+        let te = ContactInput { pinion: pinion.surface()?, wheel: wheel.surface()?, transmission_error, faults };
         Harmonic::check(&te.transmission_error)?;
         Ok(te)
     }

@@ -2,7 +2,7 @@
 //! built; here its fields are read by attribute (`args`), and a simulation (one or a batch on rayon) runs on the
 //! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
 //! which cancels the kernel through an AtomicBool it polls once per step.
-use super::args::{PyCrack, PyGear, PySystem};
+use super::args::{PyCrack, PyFault, PyGear, PySystem};
 use super::errors::{solver_error, to_py};
 use super::runtime::{internal, interruptible, pool, rows};
 use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
@@ -54,6 +54,9 @@ pub struct PyCase {
     system: PySystem,
     #[pyo3(attribute)]
     crack: Option<PyCrack>,
+    /// Spalls, chipped and broken teeth.
+    #[pyo3(attribute)]
+    faults: Vec<PyFault>,
     #[pyo3(attribute)]
     sampling: PySampling,
     #[pyo3(attribute)]
@@ -161,7 +164,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
         1 => None,
         factor => Some(Decimation { factor, samples: c.count }),
     };
-    let contact = c.system.contact(&c.pinion, &c.wheel)?;
+    let contact = c.system.contact(&c.pinion, &c.wheel, &c.faults)?;
     let speed = c.speed.as_ref().map(PySpeed::profile).transpose()?;
     let s = &c.sampling;
     let case = Case {
@@ -321,17 +324,25 @@ pub fn pair_stiffness_curve<'py>(
 }
 
 /// Checks a system's options and ranges on its gear pair, and, given a crack, that the
-/// stiffness model has a crack model; returns the warnings for likely unit slips.
+/// stiffness model has a crack model, and the faults on the pair; returns the warnings for
+/// likely unit slips.
 #[pyfunction]
-#[pyo3(signature = (system, pinion, wheel, crack=None))]
-pub fn check_system(py: Python<'_>, system: PySystem, pinion: PyGear, wheel: PyGear, crack: Option<PyCrack>) -> PyResult<Vec<String>> {
+#[pyo3(signature = (system, pinion, wheel, crack=None, faults=Vec::new()))]
+pub fn check_system(
+    py: Python<'_>,
+    system: PySystem,
+    pinion: PyGear,
+    wheel: PyGear,
+    crack: Option<PyCrack>,
+    faults: Vec<PyFault>,
+) -> PyResult<Vec<String>> {
     let run = || -> Result<Vec<String>, GearError> {
         let (params, tvms) = system.params()?;
         params.validate()?;
         let crack = crack.as_ref().map(PyCrack::spec).transpose()?;
         tvms.check_crack(crack.as_ref())?;
         let pair = PairGeometry::new(pinion.spec(), wheel.spec())?;
-        let input = system.contact(&pinion, &wheel)?;
+        let input = system.contact(&pinion, &wheel, &faults)?;
         let mut warnings = params.implausible(&pair);
         warnings.extend(contact::implausible(&input.transmission_error, pair.pinion.spec.module));
         contact::resolve(&params, &pair, input)?;

@@ -15,6 +15,7 @@ from .. import _core
 from .. import _validate as v
 from ..errors import FileFormatError, ParameterError, ParameterTypeError, SignalNotKeptError, ValidityWarning
 from ..stiffness.crack import Crack
+from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall, fault_from_dict
 from ..stiffness.mesh import MeshStiffness
 from .speed import SpeedProfile
 from .system import System
@@ -126,6 +127,9 @@ class Response:
         How the record was sampled (``output=`` of :func:`gearsim.simulate`).
     arrays : dict
         The record's arrays (:data:`ARRAYS`) as kept: a matrix holds the kept columns only.
+    faults : tuple
+        The spalls, chipped and broken teeth of the run (``faults=`` of
+        :func:`gearsim.simulate`, the crack apart, in ``crack``).
     speed : SpeedProfile or None
         The nominal speed profile of the run (``speed=`` of :func:`gearsim.simulate`); None:
         constant ``system.pinion_speed``. :attr:`pinion_angle` and :meth:`tachometer` give
@@ -151,6 +155,7 @@ class Response:
     output: str = "points"
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     speed: SpeedProfile | None = None
+    faults: tuple[Spall | ChippedTooth | BrokenTooth, ...] = ()
 
     def _not_kept(self, name: str) -> SignalNotKeptError:
         kept = tuple(self.outputs or ())
@@ -274,6 +279,7 @@ class Response:
         out["system"] = self.system.to_dict()
         out["crack"] = None if self.crack is None else self.crack.to_dict()
         out["speed"] = None if self.speed is None else self.speed.to_dict()
+        out["faults"] = [f.to_dict() for f in self.faults]
         return out
 
     def save(self, path: str | Path) -> Path:
@@ -301,6 +307,7 @@ class Response:
             outputs=self.outputs,
             output=self.output,
             speed=self.speed,
+            faults=self.faults,
         )
 
     def plot(self, signal: str = "y_p_acc", ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
@@ -379,6 +386,7 @@ def _from_record(rec: Any) -> Response | MeshStiffness:
             output=meta.get("output", "points"),  # absent from older files, which were point samples or unmarked
             arrays={k: arrays[k] for k in ARRAYS if k in arrays},
             speed=None if meta.get("speed") is None else SpeedProfile.from_dict(meta["speed"]),  # absent before speed=
+            faults=tuple(fault_from_dict(f) for f in meta.get("faults", ())),  # absent before faults=
         )
     except KeyError as e:
         raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None

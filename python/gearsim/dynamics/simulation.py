@@ -12,6 +12,7 @@ from .. import _core
 from .. import _memory
 from .. import _validate as v
 from ..stiffness.crack import Crack
+from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall, split_faults
 from ..stiffness.geometry import Gear
 from ..errors import ParameterError, ParameterTypeError
 from .speed import SpeedProfile
@@ -37,6 +38,7 @@ def simulate(
     initial_state: np.ndarray | None = None,
     outputs: str | tuple[str, ...] | None = None,
     speed: SpeedProfile | None = None,
+    faults: tuple[Crack | Spall | ChippedTooth | BrokenTooth, ...] | list[Any] = (),
 ) -> Response:
     """Simulate the 8-DOF gear pair and sample it at t_k = k / fs.
 
@@ -132,7 +134,7 @@ def simulate(
     True
     """
     job = _prepare(system, duration, fs, crack, friction, backlash, rtol, atol, output, transient, method, max_steps,
-                   initial_state, outputs, speed)
+                   initial_state, outputs, speed, faults)
     return job.finish(_core.simulate(job))
 
 
@@ -172,6 +174,7 @@ class _Job:
     sampling: _Sampling
     decimation: int
     speed: SpeedProfile | None = None
+    faults: tuple[Spall | ChippedTooth | BrokenTooth, ...] = ()
 
     @property
     def pinion(self) -> Gear:
@@ -187,7 +190,7 @@ class _Job:
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
         return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
                         outputs=None if self.outputs is None else self.outputs.names, output=self.output,
-                        arrays=arrays, speed=self.speed, **out)
+                        arrays=arrays, speed=self.speed, faults=self.faults, **out)
 
 
 #: Sample counts are clamped here (about 6e13 s at 20 kHz): far above any memory limit, so
@@ -201,7 +204,7 @@ def _samples(x: float) -> int:
 
 def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=None, rtol=1e-8, atol=None,
              output="points", transient=0.0, method="auto", max_steps=100_000_000, initial_state=None,
-             outputs=None, speed=None) -> _Job:
+             outputs=None, speed=None, faults=()) -> _Job:
     """Validates :func:`simulate`'s arguments (same defaults) into a :class:`_Job`."""
     if not isinstance(system, System):
         raise ParameterTypeError(f"system must be a gearsim.System, got {type(system).__name__}")
@@ -212,13 +215,16 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         changes["backlash"] = backlash
     if changes:
         system = system.replace(**changes)
+    if crack is not None and not isinstance(crack, Crack):
+        raise ParameterTypeError(f"crack must be a gearsim.Crack or None, got {type(crack).__name__}")
+    crack, others = split_faults(faults, crack, system.pair)
     if crack is not None:
-        if not isinstance(crack, Crack):
-            raise ParameterTypeError(f"crack must be a gearsim.Crack or None, got {type(crack).__name__}")
         crack.check_tooth(system.pair)
+    if crack is not None or others:
         # the kernel's check (the one the stiffness curve and the run itself use): only the
-        # potential-energy TVMS has a crack model; its warnings were given when system was built
-        _core.check_system(system, system.pair.pinion, system.pair.wheel, crack)
+        # potential-energy TVMS has a crack model, a spall needs the per-pair contact; the
+        # system's warnings were given when it was built
+        _core.check_system(system, system.pair.pinion, system.pair.wheel, crack, list(others))
     duration = v.positive("duration", duration, "s")
     fs = v.positive("fs", fs, "Hz")
     if speed is not None and not isinstance(speed, SpeedProfile):
@@ -261,7 +267,7 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         start = max(q * first - half, 0)
         sampling = _Sampling(q * fs, start, q * (first + count - 1) + half + 1 - start)
     job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept,
-               _memory.get_memory_limit(), sampling, q, speed)
+               _memory.get_memory_limit(), sampling, q, speed, others)
     _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
     return job
 
