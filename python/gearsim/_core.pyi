@@ -192,7 +192,11 @@ def check_fault(
     fault: _FaultLike, pinion: _GearLike | None = None, wheel: _GearLike | None = None
 ) -> list[str]: ...  # raises on a bad range; returns warnings
 def check_system(
-    system: _SystemLike, pinion: _GearLike, wheel: _GearLike, crack: _CrackLike | None = None
+    system: _SystemLike,
+    pinion: _GearLike,
+    wheel: _GearLike,
+    crack: _CrackLike | None = None,
+    faults: Sequence[_FaultLike] = ...,
 ) -> list[str]: ...  # raises on a bad option or range; returns warnings
 
 class _SamplingLike(Protocol):
@@ -221,6 +225,8 @@ class _CaseLike(Protocol):
     def system(self) -> _SystemLike: ...
     @property
     def crack(self) -> _CrackLike | None: ...
+    @property
+    def faults(self) -> Sequence[_FaultLike]: ...
     @property
     def sampling(self) -> _SamplingLike: ...
     @property
