@@ -272,3 +272,10 @@ def test_paper_spectrum_figures_draw_the_claims_spectra(tmp_path):
     assert strongest.tolist() == list(measured["crack_sidebands"]["four_strongest_lines_800_1200_hz"])
     lo, hi = ax.get_ylim()
     assert lo < db[np.argmin(np.abs(f - 1040.0))] < hi
+
+
+def test_response_plots_label_each_signal_with_its_unit():
+    r = gearsim.simulate(gearsim.System.paper(), duration=0.002)
+    labels = {name: r.plot(name).get_ylabel() for name in ("mesh_stiffness", "mesh_force", "dte", "y_p_acc", "theta_p_vel")}
+    assert labels == {"mesh_stiffness": "mesh stiffness (N/m)", "mesh_force": "mesh force (N)", "dte": "dte (m)",
+                      "y_p_acc": "y_p acceleration (m/s$^2$)", "theta_p_vel": "theta_p velocity (rad/s)"}

@@ -225,6 +225,8 @@ def _signal_label(name: str) -> str:
         return f"{base.replace('_', ' ')} (m)"
     if base in ("mesh_force", "friction_force"):
         return f"{base.replace('_', ' ')} (N)"
+    if base == "mesh_stiffness":
+        return "mesh stiffness (N/m)"
     return f"{base} {what} ({unit})"
 
 
@@ -234,7 +236,7 @@ def plot_response(
     """A signal of a :class:`~gearsim.Response` against time (the paper's Figs. 5, 7, 11).
 
     ``signal`` is a coordinate (``"y_p"``), its ``_vel`` or ``_acc``, or ``"dte"``,
-    ``"mesh_force"``, ``"friction_force"``.
+    ``"mesh_force"``, ``"friction_force"``, ``"mesh_stiffness"``.
     """
     ax = _axes(ax)
     ax.plot(r.t, r.signal(signal), **{"lw": 0.8, **line_kwargs})
