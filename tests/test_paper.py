@@ -18,6 +18,7 @@ FIGURES = [
     "fig10_spectrum_vs_backlash.png", "fig11_cracked_response.png", "fig12_residual.png",
     "fig13_backlash_cracked.png", "fig14_backlash_zoom.png", "fig15_cwt.png", "fig16_spwvd.png",
     "fig17_stransform.png", "fig18_max_components.png", "fig19_indicators_vs_crack.png",
+    "fig20_backlash_real_teeth.png",
 ]
 
 
@@ -52,7 +53,7 @@ def test_report_sets_each_claim_beside_its_figures(paper):
         assert f'id="{cid}"' in page
         for f in c["figures"]:
             assert f'src="{f}"' in page
-    assert "[10/10] report" in stdout  # progress is shown
+    assert "[11/11] report" in stdout  # progress is shown
 
 
 def test_mesh_line_and_harmonics(paper):
@@ -121,3 +122,15 @@ def test_indicators_grow_with_the_crack(paper):
     assert np.all(np.diff(m["sidebands_m_s2"]) > 0)
     assert np.all(np.diff(m["sideband_energy_ratio"]) > 0)
     assert m["fm4"][-1] > 2 * m["fm4"][0]
+
+
+def test_backlash_matters_once_real_teeth_separate(paper):
+    # With grade-6 errors single pairs open at the paper's operating point: the dead zone acts.
+    # b = 0 (an opened pair meets its back flank at once) differs from every b > 0 by far more
+    # than round-off, and among b > 0 the flanks never reach the back side, so those spectra
+    # agree to the integration tolerance (rtol 1e-8 on a signal of ~1e3 m/s^2).
+    c = paper[1]["backlash_matters_with_real_teeth"]
+    m = c["measured"]
+    assert c["reproduced"] and all(m["contact_lost"])
+    assert min(m["max_relative_change_vs_b0"][1:]) > 0.01
+    assert m["max_relative_change_among_b_gt_0"] < 1e-5

@@ -68,7 +68,7 @@ class _Run:
 
     def stage(self, text: str) -> None:
         self.step += 1
-        self.log(f"[{self.step}/10] {text}")
+        self.log(f"[{self.step}/11] {text}")
 
     def save(self, fig: Any, name: str) -> str:
         import matplotlib.pyplot as plt

@@ -310,3 +310,25 @@ def crack_growth(run: _Run, study: Study) -> None:
          "sidebands_m_s2": study.sidebands(3)},
         reproduced=bool(_increasing(study.sidebands(3)) and _increasing(ser)),
         note="Records of the y acceleration; FM4 on the difference signal, SER on the TSA."))
+
+
+def backlash_real_teeth(run: _Run, study: Study, grade: int, seed: int) -> None:
+    ax = plot_waterfall(study, fmax=6000.0)
+    ax.set_title(f"Beyond the paper: spectrum against b with ISO 1328 grade {grade} errors (seed {seed})")
+    name = run.save(ax.figure, "fig20_backlash_real_teeth.png")
+    h = study.mesh_harmonics(3)
+    change = np.max(np.abs(h - h[0]) / h[0], axis=1)
+    beyond = float(np.max(np.abs(h[1:] - h[1]) / h[1])) if len(h) > 1 else 0.0
+    run.claims.append(Claim(
+        "backlash_matters_with_real_teeth", [name],
+        f"(Beyond the paper) With manufacturing errors (ISO 1328 grade {grade}) single tooth pairs open at the "
+        "paper's operating point, so the dead zone acts and the spectrum depends on the backlash "
+        "(docs/real_gears.md).",
+        {"b_m": study.values, "y_acc_harmonics_1_3_m_s2": h, "max_relative_change_vs_b0": change,
+         "max_relative_change_among_b_gt_0": beyond, "contact_lost": study.contact_lost},
+        reproduced=bool(np.all(study.contact_lost) and change.max() > MATERIAL),
+        note=("Every record loses contact somewhere (pitch deviations of a few um exceed the 2.4 um mean "
+              "deflection). The spectrum changes between b = 0, where an opened pair at once meets its back "
+              "flank, and b > 0; among b > 0 the pairs open but never reach the back flanks, and the spectra "
+              f"agree to {beyond:.1e}: the half gap matters only while back-flank contact happens.")))
+

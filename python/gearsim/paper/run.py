@@ -24,7 +24,7 @@ import json
 import math
 import time
 from collections.abc import Callable
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +39,7 @@ from ..stiffness.crack import Crack
 from ..stiffness.geometry import GearPair
 from ..stiffness.iso6336 import iso6336_stiffness
 from ..stiffness.mesh import mesh_stiffness
+from ..stiffness.tooth_errors import ToothErrors
 from .claims import DETECTION_Q2, FIG4_Q2, FRICTION, _Run
 
 __all__ = ["reproduce"]
@@ -68,7 +69,7 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     >>> out = pathlib.Path(tempfile.mkdtemp())
     >>> summary = reproduce(out, quick=True, log=lambda message: None)
     >>> len(summary["claims"]), (out / "report.html").exists(), (out / "fig18_max_components.png").exists()
-    (13, True, True)
+    (14, True, True)
     """
     try:
         import matplotlib
@@ -134,6 +135,13 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
 
     run.stage("Beyond the paper: indicators as the crack grows")
     figs.crack_growth(run, growth)
+
+    run.stage("Beyond the paper: backlash with manufacturing errors")
+    grade, seed = 6, 0
+    errors = ToothErrors.iso1328(grade, seed=seed)
+    real = GearPair(replace(pair.pinion, errors=errors), replace(pair.wheel, errors=errors))
+    back_real = studies.backlash(studies.BACKLASH_VALUES, signal="y_p_acc", **{**common, "system": System.paper(pair=real)})
+    figs.backlash_real_teeth(run, back_real, grade, seed)
 
     run.stage("report")
     summary = {
