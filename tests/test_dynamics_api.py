@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import gearsim
+from gearsim.dynamics.simulation import antialias_filter
 from gearsim.errors import ParameterError, ParameterTypeError, SolverError
 
 matplotlib.use("Agg")
@@ -183,21 +184,29 @@ def test_radau_agrees_with_dop853_and_auto_picks_by_stiffness():
 
 
 def test_measured_output_removes_aliasing():
-    # the truth: point samples at 100 kHz, where the 11-19 kHz content is resolved
-    true = gearsim.simulate(PAPER, duration=0.15, transient=0.1, fs=100_000.0)
+    # the truth: y_p'' has the lines of y_p times -w^2, and the displacement's harmonics fall
+    # off as 1/n^3, so point samples of it at 400 kHz fold nothing that matters onto them
+    true = gearsim.simulate(PAPER, duration=0.15, transient=0.1, fs=400_000.0, outputs=("y_p", "dte"))
     points = gearsim.simulate(PAPER, duration=0.15, transient=0.1)
     measured = gearsim.simulate(PAPER, duration=0.15, transient=0.1, output="measured")
     np.testing.assert_allclose(measured.t, points.t)
 
-    def lines(r, ks):
-        return (np.abs(np.fft.rfft(r.y_p_acc)) * 2 / len(r.t))[[150 * k for k in ks]]
+    def lines(x, ks):  # 0.15 s at any rate: 6.67 Hz bins, the k-th mesh line in bin 150 k
+        return (np.abs(np.fft.rfft(x)) * 2 / len(x))[[150 * k for k in ks]]
 
-    ks = range(1, 8)  # 1-7 kHz: inside the filter's flat passband (0.4 fs = 8 kHz)
-    np.testing.assert_allclose(lines(measured, ks), lines(true, ks), rtol=2e-3)  # passband ripple
+    ks = np.arange(1, 8)  # 1-7 kHz: inside the filter's flat passband (0.4 fs = 8 kHz)
+    f, dt = 1000.0 * ks, 1 / (5 * 20_000.0)
+    # the chain's response: the FIR's (1e-4 from 1 here) times the triangle average's
+    response = (np.cos(np.outer(2 * np.pi * f * dt, np.arange(251) - 125)) @ antialias_filter()) * np.sinc(f * dt) ** 2
+    truth = (2 * np.pi * f) ** 2 * lines(true.y_p, ks)
+    # 5 fs = 100 f_mesh: the folds the average leaves, (f dt)^2 = 1e-4 to 5e-3 of folds of 1 to
+    # 8 times the lines, land on the lines themselves
+    np.testing.assert_allclose(lines(measured.y_p_acc, ks) / response, truth, rtol=1e-2)
     # point samples at 20 kHz fold the 13 kHz mesh mode onto the mesh lines
-    assert lines(points, [1])[0] > 5 * lines(true, [1])[0]
-    # the filtered displacement keeps its in-band content: same mean deflection
-    assert measured.dte.mean() == pytest.approx(true.dte.mean(), rel=1e-6)
+    assert lines(points.y_p_acc, [1])[0] > 5 * truth[0]
+    # the coordinates keep their folds; for the displacement those are small: the 100th
+    # mesh harmonic, which 100 kHz folds onto DC, is 2e-5 of the mean deflection
+    assert measured.dte.mean() == pytest.approx(true.dte.mean(), rel=1e-4)
 
 
 def test_simd_dispatch_is_bit_for_bit():

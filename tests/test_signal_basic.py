@@ -156,11 +156,15 @@ def test_healthy_indicators_of_a_measured_record_are_those_of_noise(seed, transf
 
 
 def test_noise_free_healthy_indicators_are_kurtosis_of_round_off():
-    # why the chain is needed: without noise the healthy difference signal is FFT round-off
+    # why the chain is needed: without noise the healthy difference signal is FFT round-off,
+    # whose kurtosis is not that of noise: FM4 and NA4 fall outside the band a record with
+    # noise falls in (the test above; 4.6 and 5.0 here, 12.0 and 13.9 in point samples, whose
+    # folded mesh mode makes the signal, and so its round-off, impulsive)
     r = gearsim.simulate(gearsim.System.paper(), duration=0.15, transient=0.1, output="measured")
     d = gearsim.residual(r.y_p_acc, r.fs, FM, FR).difference
     assert np.std(d) < 1e-9 * np.std(r.y_p_acc)
-    assert gearsim.indicators(r.y_p_acc, r.fs, FM, FR).fm4 > 3.0 + 10 * np.sqrt(24 / 500)
+    ci = gearsim.indicators(r.y_p_acc, r.fs, FM, FR)
+    assert ci.fm4 > 3.0 + 5 * np.sqrt(24 / 500) and ci.na4 > 3.0 + 5 * np.sqrt(24 / 500)
 
 
 def test_transfer_path_starts_in_the_periodic_steady_state():

@@ -88,8 +88,10 @@ class Response:
     Angles are perturbations: theta = Omega t + theta_*, each positive in its own direction of
     rotation; x is off the line of action (the friction direction), y along it. For every
     coordinate ``c`` in :data:`COORDINATES` there are ``c`` (rad or m), ``c_vel`` (rad/s or
-    m/s) and ``c_acc`` (rad/s^2 or m/s^2), the accelerations from the right-hand side at the
-    samples (not finite differences).
+    m/s) and ``c_acc`` (rad/s^2 or m/s^2). In a ``"points"`` record the accelerations are
+    the right-hand side at the samples (not finite differences); a ``"measured"`` record
+    forms every signal from averages over the 5 fs samples' intervals (``output`` of
+    :func:`gearsim.simulate`).
 
     A record simulated with ``outputs=`` holds only the signals named there (``outputs``
     says which): reading another one, or the ``states`` or ``accelerations`` matrix when

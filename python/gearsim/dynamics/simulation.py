@@ -8,15 +8,24 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .. import _core
-from .. import _memory
+from .. import _core, _memory
 from .. import _validate as v
+from ..errors import ParameterError, ParameterTypeError
 from ..stiffness.crack import Crack
 from ..stiffness.geometry import Gear
-from ..errors import ParameterError, ParameterTypeError
+from .response import (
+    _ACCELERATIONS,
+    _MESH,
+    _RECORD,
+    _STATES,
+    ARRAYS,
+    STATE_SCALE,
+    Outputs,
+    Response,
+    outputs_of,
+)
 from .speed import SpeedProfile
 from .system import System
-from .response import ARRAYS, STATE_SCALE, Outputs, Response, outputs_of
 
 __all__ = ["simulate"]
 
@@ -69,18 +78,30 @@ def simulate(
         Absolute tolerance per state (SI units); default ``rtol * STATE_SCALE``.
     output : {"points", "measured"}
         ``"points"``: point samples of the continuous solution (what the reference tests
-        compare). ``"measured"``: what an anti-aliased data-acquisition system records:
-        integrated and sampled at 5 fs, low-pass filtered by a linear-phase FIR (Kaiser
-        window, 251 taps, flat to 0.4 fs, -80 dB from 0.5 fs) and decimated by 5, so the
-        ~13 kHz mesh mode and the mesh harmonics between fs/2 and 2.5 fs do not alias into
-        the record. Harmonics above 2.5 fs still fold in through the 5 fs samples: the
-        accelerations and mesh force jump where a tooth pair enters or leaves contact, so
-        their harmonics decay only as 1/n and the folded ones are not small (for the paper
-        pair at 20 kHz the 1000 Hz line of ``y_p_acc`` reads 16.6 m/s^2, against 2.2-2.3 from
-        point samples at 1-2 MHz; see docs/integrator.md §8). The displacements and the DTE,
-        which are continuous, are not affected that way.
-        The filter needs 1.25 ms of solution before the first sample; a record that starts
-        earlier holds the first sample's value there.
+        compare). ``"measured"``: what an anti-aliased data-acquisition system records. The
+        solution is sampled at 5 fs, each signal averaged about each of those samples with
+        the triangle weight (1 - |s| / dt) / dt, |s| < dt = 1 / (5 fs), then low-pass
+        filtered by a linear-phase FIR (Kaiser window, 251 taps, flat to 0.4 fs within
+        1.1e-4, -79 dB from 0.5 fs) and decimated by 5. The average is the analog
+        anti-alias filter: the accelerations and the mesh and friction forces jump where a
+        tooth pair enters or leaves contact (or passes the pitch point), so their harmonics
+        decay only as 1/n, and point samples at 5 fs would fold those above 2.5 fs into the
+        band before the FIR could remove them (a 475 Hz mesh at 20 kHz showed lines of 5.5
+        times its mesh line at mesh +- 25 Hz, where a pinion fault would show). The
+        triangle's response sinc^2(pi f dt) has double zeros at the multiples of 5 fs, so a
+        component folding onto a frequency f of the band keeps about (f dt)^2 of itself
+        (2e-5 at that mesh line). An acceleration is exactly this average of itself, the
+        second difference of its coordinate; the mesh force and the friction force are
+        m_p z'' + c_b z' + k_b z of the averages of y_p and x_p (the pinion's equations of
+        motion, which the record therefore meets exactly). The rates, from first
+        differences of the coordinates, keep about f dt of their folds; the coordinates,
+        the mesh deflection and the stiffness, with no integral in the record, keep them all
+        (little for the smooth coordinates and deflection; the stiffness jumps and folds as
+        in point samples). Every signal has the same response in the band: the FIR's times
+        sinc^2(pi f dt), a droop of 3.3e-4 at 0.05 fs and 2.1 % at 0.4 fs (the rates and
+        the others match it to 1e-3 and 3e-4 there). The filter needs 1.25 ms of solution
+        before the first sample; a record that starts earlier holds the first average
+        there. docs/integrator.md §8.
     transient : float
         Simulated time discarded before the record starts (s); the slowest transient is the
         ~440 Hz motor/load mode, so 0.05-0.15 s suits statistics.
@@ -152,9 +173,12 @@ class _Job:
     :class:`Response`: shared by :func:`simulate` and :func:`gearsim.simulate_many`, so both
     run exactly the same computation.
 
-    ``fs``, ``first`` and ``count`` describe the record returned; ``sampling`` what the
-    kernel integrates and samples for it (for ``output="measured"``, ``decimation`` times
-    the rate, from before the record's start for the filter)."""
+    ``fs``, ``first`` and ``count`` describe the record returned and ``kept`` the signals it
+    keeps (None: every one); ``sampling`` and ``outputs`` what the kernel integrates and
+    records for it. For ``output="points"`` that is the record itself; for
+    ``output="measured"`` it is ``decimation`` times the rate, from before the record's
+    start for the filter, and the columns the interval averages are formed from (mostly
+    states: see :func:`_recorded`)."""
 
     system: System
     crack: Crack | None
@@ -167,6 +191,7 @@ class _Job:
     initial_state: np.ndarray | None
     method: str
     output: str
+    kept: Outputs | None
     outputs: Outputs | None
     memory_limit: float
     sampling: _Sampling
@@ -183,10 +208,10 @@ class _Job:
 
     def finish(self, out: dict[str, Any]) -> Response:
         if self.output == "measured":
-            out = _decimate(out, self.first, self.count, self.fs, self.sampling.first, self.decimation)
+            out = _decimate(out, self)
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
         return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
-                        outputs=None if self.outputs is None else self.outputs.names, output=self.output,
+                        outputs=None if self.kept is None else self.kept.names, output=self.output,
                         arrays=arrays, speed=self.speed, **out)
 
 
@@ -253,14 +278,16 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         if z0.shape != (16,):
             raise ParameterError(f"initial_state has shape {z0.shape}: expected 16 values")
     if output == "points":
-        q, sampling = 1, _Sampling(fs, first, count)
+        q, sampling, recorded = 1, _Sampling(fs, first, count), kept
     else:
-        # Integrated at OVERSAMPLING * fs from far enough before the record for the filter.
+        # Integrated at OVERSAMPLING * fs from far enough before the record for the filter,
+        # and _STENCIL samples more at each end for the averages that the filter is fed.
         q = OVERSAMPLING
         half = (len(antialias_filter(q)) - 1) // 2
-        start = max(q * first - half, 0)
-        sampling = _Sampling(q * fs, start, q * (first + count - 1) + half + 1 - start)
-    job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept,
+        start = max(q * first - half - _STENCIL, 0)
+        sampling = _Sampling(q * fs, start, q * (first + count - 1) + half + _STENCIL + 1 - start)
+        recorded = _recorded(kept)
+    job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept, recorded,
                _memory.get_memory_limit(), sampling, q, speed)
     _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
     return job
@@ -268,7 +295,11 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
 
 #: Oversampling of ``output="measured"``.
 OVERSAMPLING = 5
-_FILTERED = ("states", "accelerations", "mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection")
+#: Samples at OVERSAMPLING * fs either side of a sample that its average uses (_average).
+_STENCIL = 2
+#: The forces formed from a pinion coordinate z through its equation of motion,
+#: m_p z'' = force - k_b z - c_b z' (docs/dynamics.md §7): N with y_p, F_x with x_p.
+_FORCES = {"mesh_force": "y_p", "friction_force": "x_p"}
 
 
 def antialias_filter(oversampling: int = OVERSAMPLING, taps: int = 251) -> np.ndarray:
@@ -280,20 +311,130 @@ def antialias_filter(oversampling: int = OVERSAMPLING, taps: int = 251) -> np.nd
     return h / h.sum()
 
 
-def _decimate(out: dict[str, Any], first: int, count: int, fs: float, start: int, q: int) -> dict[str, Any]:
-    """Low-pass filters the record integrated at q fs from sample ``start`` and keeps every
-    q-th sample: the ``count`` samples from ``first`` at ``fs``."""
+def _source(name: str) -> str:
+    """The column of the kernel's record that measured signal ``name`` is formed from: a
+    rate, an acceleration and the forces of :data:`_FORCES` from their coordinate, the
+    other signals from themselves (:func:`_average`)."""
+    if name in _FORCES:
+        return _FORCES[name]
+    if name.endswith(("_vel", "_acc")):
+        return name[:-4]
+    return name
+
+
+def _recorded(kept: Outputs | None) -> Outputs:
+    """What the kernel records for a measured record keeping ``kept`` (None: every signal):
+    the source of each signal kept. For a full record that is the 8 coordinates, the
+    stiffness and the deflection; no acceleration, force or rate."""
+    needed = {_source(n) for n in (_RECORD if kept is None else kept.names)}
+    return Outputs(tuple(n for n in _RECORD if n in needed))
+
+
+def _triangle(x: np.ndarray, order: int, dt: float) -> np.ndarray:
+    """Averages of the ``order``-th derivative of x (0, 1 or 2) over [t - dt, t + dt], weighted
+    by the triangle w(s) = (1 - |s| / dt) / dt, at the samples of x (spacing dt) that have
+    :data:`_STENCIL` samples either side.
+
+    Order 2 is exact: the second difference of x is that average of x''. Order 1 is exact
+    for another weight, 7/6 of the average over +-dt less 1/6 of that over +-2 dt (two first
+    differences), chosen so that its response agrees with the triangle's to (2 pi f dt)^4 / 65.
+    Order 0 is Simpson-like quadrature, the triangle's response to (2 pi f dt)^4 / 240."""
+    n = len(x) - 2 * _STENCIL
+    m2, m1, c, p1, p2 = (x[j:j + n] for j in range(2 * _STENCIL + 1))
+    # in place: one array of the chunk's length, not one per operation
+    y = np.empty(n)
+    if order == 2:
+        np.subtract(p1, c, out=y)
+        y -= c
+        y += m1
+        y /= dt * dt
+    elif order == 1:
+        np.subtract(p1, m1, out=y)
+        y *= 14.0
+        y -= p2
+        y += m2
+        y /= 24.0 * dt
+    else:
+        np.multiply(c, 10.0, out=y)
+        y += m1
+        y += p1
+        y /= 12.0
+    return y
+
+
+def _average(name: str, x: np.ndarray, system: System, dt: float) -> np.ndarray:
+    """Measured signal ``name`` before the low-pass filter: its triangle-weighted average
+    about each sample (:func:`_triangle`), from ``x``, its source column sampled every ``dt``
+    (:func:`_source`).
+
+    The triangle's response is sinc^2(pi f dt), with double zeros at the multiples of
+    1 / dt: a component near the m-th of them, which the samples would fold onto a
+    frequency f of the band, is cut to about (f dt / m)^2 of itself. An acceleration is
+    exactly that average, the second difference of its coordinate; a rate is cut only to
+    about f dt / m (a coordinate gives it no more than first differences); the others are not
+    cut at all, which matters little for the coordinates and the deflection (continuous, with
+    continuous rates, so their components up there are small) and leaves the stiffness, which
+    jumps, folded as in point samples. The forces are m_p z'' + c_b z' + k_b z of their
+    coordinate z's averages, so that the record meets the pinion's equations of motion
+    exactly."""
+    if name in _FORCES:
+        force = _triangle(x, 2, dt)
+        force *= system.pinion_mass
+        force += system.bearing_damping * _triangle(x, 1, dt)
+        force += system.bearing_stiffness * _triangle(x, 0, dt)
+        return force
+    return _triangle(x, 2 if name.endswith("_acc") else 1 if name.endswith("_vel") else 0, dt)
+
+
+#: Output samples filtered at a time: the working memory of :func:`_decimate` is a few
+#: arrays of q times this many samples, whatever the length of the record.
+_CHUNK = 1 << 16
+
+
+def _decimate(out: dict[str, Any], job: _Job) -> dict[str, Any]:
+    """The measured record from the kernel's, integrated at q fs from sample
+    ``job.sampling.first``: each kept signal averaged about each sample (:func:`_average`),
+    low-pass filtered and every q-th sample kept, the ``job.count`` samples from
+    ``job.first`` at ``job.fs``.
+
+    One signal and one chunk of samples at a time, so that the memory it needs beyond the
+    two records stays far below the core's estimate (two copies of the widest matrix at
+    q fs), and each signal's bits do not depend on which others are kept."""
+    q, fs, first, count = job.decimation, job.fs, job.first, job.count
     taps = antialias_filter(q)
     half = (len(taps) - 1) // 2
-    lo = q * first - half
-    result = dict(out)
-    for name in _FILTERED:
-        if name not in out:  # left out by outputs=
-            continue
-        x = np.asarray(out[name])
-        if start > lo:  # not enough solution before the record: hold the first value
-            x = np.concatenate([np.repeat(x[:1], start - lo, axis=0), x])
-        y = np.apply_along_axis(lambda c: np.convolve(c, taps, mode="valid"), 0, x)
-        result[name] = np.ascontiguousarray(y[::q])
+    recorded = job.outputs
+    assert recorded is not None
+    states = [n for n in _STATES if n in recorded.names]
+    # average i is about the kernel's sample i + _STENCIL; output sample j filters averages
+    # lo + q j - half ... lo + q j + half, with lo < half when the record starts within
+    # 1.25 ms of t = 0: the first average is held there
+    lo = q * first - (job.sampling.first + _STENCIL)
+    dt = 1.0 / (q * fs)
+
+    def measured(name: str, dest: np.ndarray) -> None:
+        source = _source(name)
+        x = np.asarray(out["states"])[:, states.index(source)] if source in states else np.asarray(out[source])
+        for j0 in range(0, count, _CHUNK):
+            j1 = min(j0 + _CHUNK, count)
+            a0, a1 = lo + q * j0 - half, lo + q * (j1 - 1) + half + 1
+            b0 = max(a0, 0)
+            avg = _average(name, x[b0:a1 + 2 * _STENCIL], job.system, dt)
+            if b0 > a0:
+                avg = np.concatenate([np.full(b0 - a0, avg[0]), avg])
+            dest[j0:j1] = np.convolve(avg, taps, mode="valid")[::q]
+
+    kept = _RECORD if job.kept is None else job.kept.names
+    result = {k: val for k, val in out.items() if k not in ARRAYS}
+    for matrix, names in (("states", _STATES), ("accelerations", _ACCELERATIONS)):
+        cols = [n for n in names if n in kept]
+        if cols:
+            result[matrix] = np.empty((count, len(cols)))
+            for i, name in enumerate(cols):
+                measured(name, result[matrix][:, i])
+    for name in _MESH:
+        if name in kept:
+            result[name] = np.empty(count)
+            measured(name, result[name])
     result["t"] = (first + np.arange(count)) / fs
     return result

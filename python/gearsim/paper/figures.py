@@ -38,7 +38,7 @@ if TYPE_CHECKING:
 
 
 #: Amplitude scale of Fig. 11's spectrum: dB re the strongest line shown, over 60 dB. The 40 Hz sidebands
-#: stand 25-35 dB below the mesh lines, thin slivers on a linear axis; the bins between them are round-off.
+#: stand 18-27 dB below the mesh lines, thin slivers on a linear axis; the bins between them are round-off.
 FIG11_SCALE, FIG11_RANGE_DB = "db", 60.0
 
 

@@ -6,7 +6,7 @@ The healthy values (FM4 and NA4 about 3, M6A 15, M8A 105) assume a Gaussian back
 difference and residual signals: measurement noise. A noise-free simulated record has none:
 its time-synchronous average is an exact comb, the difference signal of a healthy gear is FFT
 round-off (RMS ~1e-10 m/s^2 on a signal of RMS ~140 m/s^2), and FM4 is the kurtosis of that
-round-off (15.7 for the paper pair's measured y acceleration), meaningless as a healthy
+round-off (4.6 for the paper pair's measured y acceleration), meaningless as a healthy
 baseline (docs/signal.md §6). Healthy baselines need the measurement chain,
 :func:`gearsim.features.measure` (a transfer path and seeded Gaussian noise). Crack-induced
 values are far above round-off and mean something without noise.
@@ -123,7 +123,7 @@ def indicators(
     ...     x = gearsim.features.measure(r.y_p_acc, r.fs, transfer_frequency=5000.0, noise_level=0.1, noise_seed=1)
     ...     return gearsim.indicators(x, r.fs, 1000.0, 40.0).fm4
     >>> round(fm4(None), 1), round(fm4(gearsim.Crack.stage2(0.8e-3)), 1)
-    (2.8, 22.7)
+    (2.8, 23.6)
     """
     x = _signal(x)
     fs, f = _frequencies(fs, mesh_frequency=mesh_frequency, rotation_frequency=rotation_frequency)

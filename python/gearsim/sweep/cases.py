@@ -113,7 +113,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
         sim["outputs"] = tuple(n.strip() for n in sim["outputs"].split(","))
     job = _prepare(system, crack=crack, **sim)  # validates every simulate() argument now
     features.check(job.system, job.fs, job.count)
-    if job.outputs is not None and ("mesh_deflection" if features.signal == "dte" else features.signal) not in job.outputs.names:
+    if job.kept is not None and ("mesh_deflection" if features.signal == "dte" else features.signal) not in job.kept.names:
         raise ParameterError(f"outputs = {params['outputs']!r} does not keep {features.signal!r}, the signal the features are "
                              "computed from")
     meas = {k: params.get(k, d) for k, d in _MEASURE.items()}
