@@ -9,7 +9,7 @@ import xarray as xr
 
 import gearsim
 from gearsim.cli import main
-from gearsim.errors import ParameterError
+from gearsim.errors import ParameterError, ParameterTypeError
 
 SMALL = dict(depths=(0.0, 1e-3, 2e-3), pinion_rpm=(2400.0, 3000.0), duration=0.03,
              features=gearsim.Features(indicators=("rms", "fm4")))
@@ -31,11 +31,17 @@ def test_crack_severity_schema_labels_and_ranges(dataset):
                            "transfer_damping": (0.02, 0.1)}.items():
         values = ds[name].values
         assert np.all((lo <= values) & (values <= hi)) and len(set(values.tolist())) == 7, name
-    assert {"rms", "fm4", "solver", "contact_lost", "noise_seed"} <= set(ds.variables)
-    assert ds.attrs["seed"] == 3 and ds.attrs["depths"] == [0.0, 1e-3, 2e-3]
-    # a record is the measured signal of its case: transfer path and seeded noise
+    assert {"rms", "fm4", "solver", "contact_lost", "noise_seed", "iso_grade", "error_seed"} <= set(ds.variables)
+    assert ds.attrs["seed"] == 3 and ds.attrs["depths"] == [0.0, 1e-3, 2e-3] and ds.attrs["iso_grade"] == [6, 6]
+    # every case its own gear pair: grade 6 by default, one error seed per case
+    assert ds.iso_grade.values.tolist() == [6] * 7 and len(set(ds.error_seed.values.tolist())) == 7
+    # a record is the measured signal of its case: its gears' errors, transfer path and seeded noise
     i = 4
-    r = gearsim.simulate(gearsim.System.paper(pinion_rpm=float(ds.pinion_rpm[i]), motor_torque=float(ds.motor_torque[i]),
+    errors = gearsim.ToothErrors.iso1328(6, seed=int(ds.error_seed[i]))
+    body = {"module": 2e-3, "face_width": 20e-3, "bore_radius": 10e-3}
+    pair = gearsim.GearPair(gearsim.Gear(25, errors=errors, **body), gearsim.Gear(30, errors=errors, **body))
+    r = gearsim.simulate(gearsim.System.paper(pair=pair, pinion_rpm=float(ds.pinion_rpm[i]),
+                                              motor_torque=float(ds.motor_torque[i]),
                                               friction_coefficient=float(ds.friction_coefficient[i])),
                          duration=0.03, crack=gearsim.Crack(float(ds.crack_depth[i])) if ds.cracked[i] else None)
     x = gearsim.features.measure(r.y_p_acc, r.fs, transfer_frequency=float(ds.transfer_frequency[i]),
@@ -115,6 +121,61 @@ def test_sweep_command_through_the_console_script(tmp_path):
     out = subprocess.run([sys.executable, "-m", "gearsim", "sweep", str(cfg), "--store", str(tmp_path / "s")],
                          capture_output=True, text=True)
     assert out.returncode == 2 and "'frictoin' is not a sweep parameter" in out.stderr
+
+
+TINY = {"depths": (0.0, 1e-3), "pinion_rpm": (2400.0, 3000.0), "duration": 0.03,
+        "features": gearsim.Features(indicators=("rms",)), "progress": False}
+
+
+def test_iso_grade_none_is_the_data_set_of_ideal_gears():
+    real = gearsim.datasets.crack_severity(4, seed=5, **TINY)
+    ideal = gearsim.datasets.crack_severity(4, seed=5, iso_grade=None, **TINY)
+    # the errors are drawn after every other condition: those are the same with or without
+    for name in ("severity", "motor_torque", "pinion_rpm", "friction_coefficient", "noise_seed", "transfer_frequency"):
+        assert np.array_equal(real[name].values, ideal[name].values), name
+    assert "iso_grade" not in ideal.coords and "error_seed" not in ideal.coords and "iso_grade" not in ideal.attrs
+    i = 1
+    r = gearsim.simulate(gearsim.System.paper(pinion_rpm=float(ideal.pinion_rpm[i]), motor_torque=float(ideal.motor_torque[i]),
+                                              friction_coefficient=float(ideal.friction_coefficient[i])),
+                         duration=0.03, crack=gearsim.Crack(1e-3) if ideal.cracked[i] else None)
+    x = gearsim.features.measure(r.y_p_acc, r.fs, transfer_frequency=float(ideal.transfer_frequency[i]),
+                                 transfer_damping=float(ideal.transfer_damping[i]), noise_level=float(ideal.noise_level[i]),
+                                 noise_seed=int(ideal.noise_seed[i]))
+    assert np.array_equal(ideal.signal.values[i], x)  # ideal teeth, as before manufacturing errors
+    assert not np.array_equal(real.signal.values[i], x)
+    assert real.contact_lost.values.all() and not ideal.contact_lost.values.any()
+
+
+def test_iso_grade_range_is_drawn_per_case_reproducibly():
+    ds = gearsim.datasets.crack_severity(6, seed=2, iso_grade=(4, 7), keep_signals=False, **TINY)
+    grades = ds.iso_grade.values
+    assert grades.dtype == np.int64 and np.all((4 <= grades) & (grades <= 7)) and len(set(grades.tolist())) > 1
+    assert ds.attrs["iso_grade"] == [4, 7] and len(set(ds.error_seed.values.tolist())) == 6
+    again = gearsim.datasets.crack_severity(6, seed=2, iso_grade=(4, 7), keep_signals=False, **TINY)
+    xr.testing.assert_identical(ds, again)
+    # a base system's relief is kept under the drawn errors
+    relief = gearsim.ToothModification(tip_relief=3e-6, tip_relief_length=3e-3)
+    body = {"module": 2e-3, "face_width": 20e-3, "bore_radius": 10e-3}
+    base = gearsim.System.paper(pair=gearsim.GearPair(gearsim.Gear(25, modification=relief, **body),
+                                                      gearsim.Gear(30, modification=relief, **body)))
+    relieved = gearsim.datasets.crack_severity(6, seed=2, iso_grade=(4, 7), keep_signals=False, base_system=base, **TINY)
+    assert np.array_equal(relieved.error_seed.values, ds.error_seed.values)
+    assert not np.array_equal(relieved.rms.values, ds.rms.values)
+
+
+@pytest.mark.parametrize("value, error, message", [
+    (0, ParameterError, r"^iso_grade = 0 is out of range: an integer 1 <= iso_grade <= 11"),
+    ((5, 12), ParameterError, r"^iso_grade = 12 is out of range"),
+    ((7, 5), ParameterError, r"^iso_grade = \(7, 5\) is out of range: low <= high"),
+    ((5, 6, 7), ParameterError, r"^iso_grade = \(5, 6, 7\) is out of range: a \(low, high\) pair"),
+    (6.0, ParameterTypeError, r"^iso_grade must be an ISO 1328 class \(int\), a \(low, high\) pair of classes or None"),
+    ("6", ParameterTypeError, r"^iso_grade must be an ISO 1328 class"),
+    ((5.0, 6), ParameterTypeError, r"^iso_grade must be an int, got float 5.0; pass 5"),
+    (True, ParameterTypeError, r"^iso_grade must be an ISO 1328 class"),
+])
+def test_bad_iso_grades(value, error, message):
+    with pytest.raises(error, match=message):
+        gearsim.datasets.crack_severity(2, iso_grade=value, **TINY)
 
 
 def test_a_fixed_condition_and_a_bad_range():

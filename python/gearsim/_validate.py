@@ -13,14 +13,17 @@ import dataclasses
 import math
 import numbers
 import os
+import re
 import sys
 import types
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import numpy as np
 
 from . import _core
-from .errors import ParameterError, ParameterTypeError, ValidityWarning
+from .errors import GearsimError, ParameterError, ParameterTypeError, ValidityWarning
 
 #: Every string option, {parameter: valid names}, from the Rust enums that own them.
 OPTIONS: dict[str, tuple[str, ...]] = dict(_core.options())
@@ -150,3 +153,29 @@ def signal(name: str, value: object, min_size: int = 1) -> np.ndarray:
     if a.size < min_size:
         raise ParameterError(f"{name} = {a.tolist()} is out of range: a signal of at least {min_size} samples")
     return np.ascontiguousarray(a)
+
+
+@contextmanager
+def named(names: dict[str, str]) -> Iterator[None]:
+    """Re-raise a kernel error with its parameters under the caller's names ({kernel's:
+    caller's}): the kernel owns the ranges and their text, but a sweep case says ``iso_grade``
+    where ``ToothErrors.iso1328`` says ``grade``.
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> from gearsim import _validate as v
+    >>> try:
+    ...     with v.named({"grade": "iso_grade"}):
+    ...         gearsim.ToothErrors.iso1328(12)
+    ... except gearsim.errors.ParameterError as e:
+    ...     print(e)
+    iso_grade = 12 is out of range: an integer 1 <= iso_grade <= 11 (the ISO 1328-1:2013 tolerance classes)
+    """
+    try:
+        yield
+    except GearsimError as e:
+        message = str(e)
+        for old, new in names.items():
+            message = re.sub(rf"(?<![\w.]){old}(?!\w)", new, message)
+        raise type(e)(message) from e

@@ -22,6 +22,7 @@ The file (every table but one of ``[grid]`` / ``[[cases]]`` optional)::
     [grid]                # name = value or [values]: the Cartesian product (gearsim.sweep)
     crack_depth = [0.0, 1.0e-3]
     pinion_rpm = [1800.0, 2400.0]
+    iso_grade = [5, 7]      # ISO 1328 errors on both gears (leave it out for the gears as given)
     duration = 0.1
 
     # or, instead of [grid], one table per case:

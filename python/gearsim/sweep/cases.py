@@ -1,5 +1,6 @@
 """The cases of a sweep: the parameters a grid may vary, and each case resolved once into the
-system, crack and simulate arguments it runs with, its key in a store and its cost."""
+system (its gears' manufacturing errors and relief included), crack, speed profile and simulate
+arguments it runs with, its key in a store and its cost."""
 
 from __future__ import annotations
 
@@ -9,17 +10,21 @@ import itertools
 import json
 import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 import numpy as np
 
 from .. import _validate as v
-from ..stiffness.crack import Crack
 from ..dynamics.simulation import _prepare, simulate
+from ..dynamics.speed import SpeedProfile
+from ..dynamics.system import System, _with_pinion_rpm
 from ..errors import ParameterError, ParameterTypeError
 from ..features import Features
-from ..dynamics.system import System, _with_pinion_rpm
+from ..stiffness.crack import Crack
+from ..stiffness.geometry import GearPair
+from ..stiffness.modification import ToothModification
+from ..stiffness.tooth_errors import ToothErrors
 
 __all__ = ["PARAMETERS"]
 
@@ -28,10 +33,21 @@ _CRACK = {"crack_depth": "depth", "crack_angle": "angle", "crack_tooth": "tooth"
           "crack_measured_from": "measured_from"}
 _SIMULATE = ("duration", "fs", "transient", "rtol", "atol", "method", "output", "max_steps", "outputs")
 _MEASURE = {"transfer_frequency": None, "transfer_damping": 0.05, "noise_level": 0.0, "noise_seed": None}
+#: The teeth of both gears: ISO 1328 errors and tip relief (case name -> ToothModification field).
+_ERRORS = ("iso_grade", "error_seed")
+_RELIEF = {"tip_relief": "tip_relief", "tip_relief_length": "tip_relief_length", "relief_shape": "shape"}
+#: The nominal speed: each profile and the parameters it takes (all of them, none optional).
+_SPEEDS = {"constant": (), "ramp": ("start_rpm", "end_rpm"), "sinusoidal": ("speed_amplitude_rpm", "speed_frequency")}
+_SPEED = ("speed_profile",) + tuple(n for names in _SPEEDS.values() for n in names)
+# Faults: today the root crack (crack_*). Other kinds of fault will be chosen by a `fault` key
+# placed here, resolved in _resolve beside the crack into what simulate() takes.
 #: Every name a sweep case may set.
-PARAMETERS = _SYSTEM + ("pinion_rpm",) + tuple(_CRACK) + _SIMULATE + tuple(_MEASURE)
+PARAMETERS = (_SYSTEM + ("pinion_rpm",) + _ERRORS + tuple(_RELIEF) + tuple(_CRACK) + _SPEED + _SIMULATE
+              + tuple(_MEASURE))
 _SIM_DEFAULTS = {k: p.default for k, p in inspect.signature(simulate).parameters.items() if k in _SIMULATE}
 _SIM_DEFAULTS["duration"] = 0.1
+#: The names whose value may be None: ideal teeth, and the defaults that are None.
+_NONE_ALLOWED = ("iso_grade",) + tuple(k for k, d in {**_SIM_DEFAULTS, **_MEASURE}.items() if d is None)
 
 
 @dataclass(frozen=True)
@@ -59,16 +75,25 @@ class _Case:
             return system.pinion_rpm
         if name in _CRACK:
             return (0.0 if name == "crack_depth" else math.nan) if crack is None else getattr(crack, _CRACK[name])
+        if name in _ERRORS or name in _RELIEF:  # not set by the case: the base system's, read on the pinion
+            pinion = system.pair.pinion
+            if name in _ERRORS:
+                return None if pinion.errors is None else getattr(pinion.errors, "grade" if name == "iso_grade" else "seed")
+            return getattr(pinion.modification or ToothModification(), _RELIEF[name])
+        if name in _SPEED:  # a profile's parameters are set by every case that has one
+            return "constant" if name == "speed_profile" else math.nan
         if name in _SIMULATE:
             return self.simulate.get(name, _SIM_DEFAULTS[name])
         return self.measure[name]
 
 
-def _scalar(name: str, value: Any) -> Any:
+def _scalar(label: str, name: Any, value: Any) -> Any:
     if isinstance(value, np.generic):
         value = value.item()
+    if value is None and name in _NONE_ALLOWED:
+        return value
     if not isinstance(value, (bool, int, float, str)):
-        raise ParameterTypeError(f"{name} must be a number or a string, got {type(value).__name__} {value!r}")
+        raise ParameterTypeError(f"{label} must be a number or a string, got {type(value).__name__} {value!r}")
     return value
 
 
@@ -83,7 +108,7 @@ def _cases_of(grid_or_cases: Any) -> list[dict[str, Any]]:
             seq = [values] if isinstance(values, (str, bytes)) or np.ndim(values) == 0 else list(np.asarray(values, dtype=object).ravel())
             if not seq:
                 raise ParameterError(f"grid_or_cases[{name!r}] = {values!r} is empty: give at least one value")
-            axes[name] = [_scalar(name, x) for x in seq]
+            axes[name] = [_scalar(name, name, x) for x in seq]
         return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
     if isinstance(grid_or_cases, (str, bytes)) or not isinstance(grid_or_cases, Iterable):
         raise ParameterTypeError(f"grid_or_cases must be a dict of values or a sequence of dicts, got {type(grid_or_cases).__name__}")
@@ -91,18 +116,99 @@ def _cases_of(grid_or_cases: Any) -> list[dict[str, Any]]:
     for i, c in enumerate(grid_or_cases):
         if not isinstance(c, Mapping):
             raise ParameterTypeError(f"case {i}: must be a dict of parameters, got {type(c).__name__}")
-        cases.append({k: _scalar(f"case {i}: {k}", x) for k, x in c.items()})
+        cases.append({k: _scalar(f"case {i}: {k}", k, x) for k, x in c.items()})
     if not cases:
         raise ParameterError("grid_or_cases = [] is empty: give at least one case")
     return cases
+
+
+def _not_for(name: str, value: Any, why: str) -> ParameterError:
+    return ParameterError(f"{name} = {value!r} does not apply to this case: {why}")
+
+
+def _speed_profile(params: dict[str, Any]) -> tuple[str, SpeedProfile | None]:
+    """The case's profile name and, for a ramp, the ramp through the record (validated:
+    start_rpm, end_rpm and duration named as the case gives them)."""
+    kind = v.choice("speed_profile", params.get("speed_profile", "constant"), tuple(_SPEEDS))
+    for other, names in _SPEEDS.items():
+        for name in names:
+            if name in params and other != kind:
+                raise _not_for(name, params[name], f"a parameter of speed_profile = {other!r}, not {kind!r}")
+    missing = [n for n in _SPEEDS[kind] if n not in params]
+    if missing:
+        raise ParameterError(f"speed_profile = {kind!r} needs {' and '.join(_SPEEDS[kind])}: {', '.join(missing)} not given")
+    if kind != "ramp":
+        return kind, None
+    for name in ("pinion_rpm", "pinion_speed"):
+        if name in params:
+            raise _not_for(name, params[name], "a ramp runs from start_rpm to end_rpm (rev/min)")
+    duration = params.get("duration", _SIM_DEFAULTS["duration"])
+    return kind, SpeedProfile.ramp(params["start_rpm"], params["end_rpm"], duration)
+
+
+def _run_speed(kind: str, record_ramp: SpeedProfile | None, params: dict[str, Any], system: System,
+               transient: Any) -> SpeedProfile | None:
+    """The profile the run integrates, from t = 0: a ramp through the record extended back over
+    the transient (so the record starts at start_rpm and the step in acceleration at t = 0
+    settles in the transient), or the sinusoid about the case's pinion_rpm."""
+    if kind == "sinusoidal":
+        with v.named({"mean_rpm": "pinion_rpm", "amplitude_rpm": "speed_amplitude_rpm", "frequency": "speed_frequency"}):
+            return SpeedProfile.sinusoidal(system.pinion_rpm, params["speed_amplitude_rpm"], params["speed_frequency"])
+    if record_ramp is None:
+        return None
+    # a bad transient is left to simulate()'s check, which names it
+    if isinstance(transient, bool) or not isinstance(transient, (int, float)) or not 0 < transient < math.inf:
+        return record_ramp
+    (start, end), (duration,) = record_ramp.rpm, record_ramp.times
+    initial = start - (end - start) * transient / duration
+    if not initial > 0:
+        raise ParameterError(f"start_rpm = {start}, end_rpm = {end} and transient = {transient} are out of range: the "
+                             f"ramp extended back over the transient starts at {initial:.6g} rev/min at t = 0, and must "
+                             f"start above 0 (shorten the transient)")
+    return SpeedProfile.ramp(initial, end, transient + duration)
+
+
+def _with_teeth(system: System, params: dict[str, Any]) -> System:
+    """``system`` with the case's ISO 1328 errors and tip relief on both gears (what the
+    case does not set stays as on the base system's gears)."""
+    if not any(k in params for k in (*_ERRORS, *_RELIEF)):
+        return system
+    gears = [system.pair.pinion, system.pair.wheel]
+    changes: list[dict[str, Any]] = [{}, {}]
+    seed = params.get("error_seed")
+    if "iso_grade" in params and params["iso_grade"] is None:
+        if "error_seed" in params:
+            raise _not_for("error_seed", seed, "iso_grade = None is ideal teeth")
+        changes = [{"errors": None}, {"errors": None}]
+    elif "iso_grade" in params:
+        with v.named({"grade": "iso_grade", "seed": "error_seed"}):
+            # one ToothErrors on both gears: the pair draws the wheel's as gear 1, independently
+            errors = ToothErrors.iso1328(params["iso_grade"], 0 if seed is None else seed)
+        changes = [{"errors": errors}, {"errors": errors}]
+    elif "error_seed" in params:
+        if all(g.errors is None for g in gears):
+            raise _not_for("error_seed", seed, "the base system's gears are ideal: give iso_grade")
+        with v.named({"seed": "error_seed"}):
+            changes = [{} if g.errors is None else {"errors": replace(g.errors, seed=seed)} for g in gears]
+    relief = {field: params[k] for k, field in _RELIEF.items() if k in params}
+    if relief:
+        with v.named({"shape": "relief_shape"}):
+            for g, c in zip(gears, changes):
+                c["modification"] = replace(g.modification or ToothModification(), **relief)
+    return system.replace(pair=GearPair(*(replace(g, **c) for g, c in zip(gears, changes))))
 
 
 def _resolve(base: System, index: int, params: dict[str, Any], features: Features, keep_signals: bool) -> _Case:
     unknown = [k for k in params if k not in PARAMETERS]
     if unknown:
         raise ParameterError(f"{unknown[0]!r} is not a sweep parameter; valid: {', '.join(PARAMETERS)}")
-    changes = _with_pinion_rpm(params.get("pinion_rpm"), {k: x for k, x in params.items() if k in _SYSTEM})
+    kind, record_ramp = _speed_profile(params)
+    pinion_rpm = params.get("pinion_rpm")
+    if record_ramp is not None:  # the features' mesh and shaft orders: the record's mean speed
+        pinion_rpm = 0.5 * (record_ramp.rpm[0] + record_ramp.rpm[1])
+    changes = _with_pinion_rpm(pinion_rpm, {k: x for k, x in params.items() if k in _SYSTEM})
     system = base.replace(**changes) if changes else base  # one validation per case
+    system = _with_teeth(system, params)
     crack = None
     depth = params.get("crack_depth", 0.0)
     if v.real("crack_depth", depth, "a crack length >= 0 (m)") != 0:
@@ -111,7 +217,8 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     sim.setdefault("duration", _SIM_DEFAULTS["duration"])
     if isinstance(sim.get("outputs"), str):  # a case's value is a scalar: names separated by commas
         sim["outputs"] = tuple(n.strip() for n in sim["outputs"].split(","))
-    job = _prepare(system, crack=crack, **sim)  # validates every simulate() argument now
+    speed = _run_speed(kind, record_ramp, params, system, sim.get("transient", _SIM_DEFAULTS["transient"]))
+    job = _prepare(system, crack=crack, speed=speed, **sim)  # validates every simulate() argument now
     features.check(job.system, job.fs, job.count)
     if job.outputs is not None and ("mesh_deflection" if features.signal == "dte" else features.signal) not in job.outputs.names:
         raise ParameterError(f"outputs = {params['outputs']!r} does not keep {features.signal!r}, the signal the features are "
@@ -126,7 +233,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
         raise ParameterError(f"noise_level = {meas['noise_level']} is out of range: a number >= 0")
     if meas["noise_seed"] is not None:
         v.integer("noise_seed", meas["noise_seed"], 0)
-    sim_args = {"system": system, "crack": crack, **sim}
+    sim_args = {"system": system, "crack": crack, "speed": speed, **sim}
     from .. import __version__
 
     spec = {
@@ -138,6 +245,8 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
         "keep_signals": keep_signals,
         "gearsim": __version__,
     }
+    if speed is not None:  # only then: the keys of constant-speed cases stay those stored before profiles
+        spec["speed"] = speed.to_dict()
     key = hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()
     if meas["noise_seed"] is None:  # reproducible noise without a seed: one from the case itself
         meas["noise_seed"] = int(key[:15], 16)

@@ -51,9 +51,23 @@ def sweep(
 
     - any :class:`gearsim.System` field (``motor_torque`` N m, ``friction_coefficient``,
       ``backlash`` m, ...) or ``pinion_rpm`` (rev/min);
+    - the teeth of both gears (not set: as on the base system's gears): ``iso_grade``, an
+      ISO 1328-1:2013 tolerance class 1 (finest) to 11 whose profile, pitch and runout errors
+      are drawn with ``error_seed`` (int, default 0) by :meth:`gearsim.ToothErrors.iso1328`,
+      independently on the two gears, or None for ideal teeth (``error_seed`` alone redraws
+      the base gears' errors); ``tip_relief`` (m), ``tip_relief_length`` (m along the line of
+      action) and ``relief_shape`` (``"linear"`` or ``"parabolic"``) of their
+      :class:`gearsim.ToothModification` (root relief kept);
     - the crack: ``crack_depth`` (m; 0, the default, is a healthy pair), ``crack_angle``
       (rad), ``crack_tooth``, ``crack_gear``, ``crack_measured_from`` (see
       :class:`gearsim.Crack`);
+    - the nominal speed (:class:`gearsim.SpeedProfile`): ``speed_profile`` ``"constant"``
+      (the default: ``pinion_rpm``), ``"ramp"`` with ``start_rpm`` and ``end_rpm`` (rev/min,
+      linear from the start of the record to its end, the same line extended back over the
+      ``transient``; ``pinion_rpm`` is then the mean, which the features' mesh and shaft
+      orders use, and cannot be given) or ``"sinusoidal"`` with ``speed_amplitude_rpm``
+      (rev/min) and ``speed_frequency`` (Hz): pinion_rpm + amplitude sin(2 pi f t), t from
+      the start of the run;
     - the run: ``duration`` (s, default 0.1), ``fs`` (Hz), ``transient`` (s), ``rtol``,
       ``method``, ``output``, ``max_steps`` (see :func:`gearsim.simulate`), and ``outputs``,
       the signals the kernel keeps, as one string of names separated by commas (a case's
@@ -61,6 +75,11 @@ def sweep(
     - the measurement (see :func:`gearsim.features.measure`): ``transfer_frequency`` (Hz),
       ``transfer_damping``, ``noise_level`` (noise RMS over signal RMS) and ``noise_seed``
       (default: derived from the case, so reruns draw the same noise).
+
+    A parameter that does not apply to its case (``start_rpm`` without a ramp, ``error_seed``
+    with ideal teeth) is refused rather than ignored. None is a value for ``iso_grade`` and for
+    the parameters whose default is None (``noise_seed``, ``transfer_frequency``, ``atol``,
+    ``outputs``). Faults other than the crack are not modelled yet.
 
     Cases are validated first, then run in batches of ``batch_size``: each batch is one
     :func:`gearsim.simulate_many` call followed by :class:`Features` on each record, all in
@@ -112,8 +131,8 @@ def sweep(
         Along ``case`` (the case index): one variable per feature (``band_energy`` along
         ``band``, ``line_amplitude`` along ``line``, ``mesh_harmonic_amplitude`` along
         ``harmonic``), ``solver`` (the integrator that ran), ``contact_lost``, ``back_contact`` and, with
-        ``keep_signals``, ``signal`` along ``time`` (s); every parameter set by a case, its
-        ``case_key`` and the label ``cracked`` as coordinates.
+        ``keep_signals``, ``signal`` along ``time`` (s); every parameter set by a case (None as
+        NaN among numbers), its ``case_key`` and the label ``cracked`` as coordinates.
 
     Raises
     ------
@@ -133,6 +152,10 @@ def sweep(
     (2, [10.0, 20.0])
     >>> bool(ds.rms[1] > ds.rms[0])  # the larger load excites more
     True
+    >>> real = gearsim.sweep(gearsim.System.paper(), {"iso_grade": [None, 6], "duration": 0.03},
+    ...                      features=gearsim.Features(indicators=("rms",)))
+    >>> real.iso_grade.values.tolist(), real.contact_lost.values.tolist()  # grade 6 opens the mesh
+    ([nan, 6.0], [False, True])
     """
     xr = _xarray()
     if not isinstance(base_system, System):
@@ -214,7 +237,7 @@ def _assemble(xr: Any, cases: Sequence[_Case], records: Mapping[str, dict[str, A
         names += [k for k in c.parameters if k not in names]
     coords: dict[str, Any] = {"case": np.array([c.index for c in cases], dtype=np.int64)}
     for name in names:
-        coords[name] = ("case", np.array([c.value(name) for c in cases]))
+        coords[name] = ("case", _column([c.value(name) for c in cases]))
     coords["case_key"] = ("case", np.array([c.key for c in cases], dtype=str))
     coords["cracked"] = ("case", np.array([c.value("crack_depth") > 0 for c in cases], dtype=bool))
     recs = [records[c.key] for c in cases]
@@ -252,6 +275,18 @@ def _assemble(xr: Any, cases: Sequence[_Case], records: Mapping[str, dict[str, A
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+def _column(values: list[Any]) -> np.ndarray:
+    """A parameter's values along ``case``. None (ideal teeth, a default) is NaN among numbers,
+    as a parameter missing from a stored case is; an array of objects only where NaN would
+    round a large integer (a seed) or sit among strings."""
+    if all(x is not None for x in values):
+        return np.array(values)
+    given = [x for x in values if x is not None]
+    if all(isinstance(x, float) or (isinstance(x, int) and not isinstance(x, bool) and abs(x) <= 2**53) for x in given):
+        return np.array([math.nan if x is None else x for x in values], dtype=float)
+    return np.array(values, dtype=object)
+
+
 def open_sweep(store: str) -> Any:
     """Every case stored in a sweep store, as the Dataset :func:`sweep` returns (the cases
     numbered in the order they are listed; parameters as coordinates, missing ones NaN).
@@ -278,7 +313,8 @@ def open_sweep(store: str) -> Any:
     @dataclass(frozen=True)
     class _Stored(_Case):
         def value(self, name: str) -> Any:
-            return self.parameters.get(name, math.nan if name != "crack_depth" else 0.0)
+            # missing: None, NaN among numbers (_column), exact where NaN would round a seed
+            return self.parameters.get(name, None if name != "crack_depth" else 0.0)
 
     cases = [_Stored(i, r["parameters"], {}, {}, r["key"]) for i, r in enumerate(recs)]
     keep = bool(recs) and all(r["signal"] is not None for r in recs)

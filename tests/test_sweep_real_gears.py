@@ -1,0 +1,218 @@
+"""Sweep cases with real teeth and varying speed: ``iso_grade``/``error_seed``, tip relief and
+speed profiles resolve into the gears and the profile a plain simulate() would take, enter
+the case key, round-trip through the store (None included) and are refused when wrong."""
+
+import json
+import math
+
+import gearsim
+import numpy as np
+import pytest
+import xarray as xr
+from gearsim.errors import ParameterError, ParameterTypeError
+from gearsim.sweep.cases import _resolve
+
+BASE = gearsim.System.paper()
+F = gearsim.Features(indicators=("rms", "kurtosis"))
+BODY = {"module": 2e-3, "face_width": 20e-3, "bore_radius": 10e-3}
+
+
+def case(params, base=BASE):
+    return _resolve(base, 0, {"duration": 0.03, **params}, F, False)
+
+
+def pair_with(**gear):
+    return gearsim.GearPair(gearsim.Gear(25, **gear, **BODY), gearsim.Gear(30, **gear, **BODY))
+
+
+def features_of(system, **kw):
+    r = gearsim.simulate(system, duration=0.03, **kw)
+    return F.compute(r)
+
+
+def test_iso_grade_draws_independent_errors_on_both_gears():
+    c = case({"iso_grade": 6, "error_seed": 3})
+    pair = c.simulate["system"].pair
+    errors = gearsim.ToothErrors.iso1328(6, seed=3)
+    assert pair.pinion.errors == pair.wheel.errors == errors
+    # the wheel draws as gear 1: not the pinion's variates on 30 teeth
+    assert np.array_equal(pair.wheel.error_table.single_pitch, errors.table(pair.wheel, 1).single_pitch)
+    assert not np.array_equal(pair.wheel.error_table.single_pitch, errors.table(pair.wheel, 0).single_pitch)
+    assert c.simulate["system"].mass_source == "paper"  # errors do not change the blanks
+    ds = gearsim.sweep(BASE, [{"iso_grade": 6, "error_seed": 3, "duration": 0.03}], features=F, progress=False)
+    want = features_of(BASE.replace(pair=pair_with(errors=errors)))
+    assert ds.rms.values[0] == want["rms"] and ds.kurtosis.values[0] == want["kurtosis"]
+    assert ds.iso_grade.values.tolist() == [6] and ds.error_seed.values.tolist() == [3]
+    assert bool(ds.contact_lost[0])  # grade 6 pitch errors exceed the mesh deflection at 20 N m
+    # error_seed defaults to 0; another seed is another pair of gears
+    assert case({"iso_grade": 6}).simulate["system"].pair.pinion.errors.seed == 0
+    assert case({"iso_grade": 6, "error_seed": 4}).key != c.key
+
+
+def test_iso_grade_none_and_error_seed_against_a_base_with_errors():
+    base = BASE.replace(pair=pair_with(errors=gearsim.ToothErrors.iso1328(5, seed=1)))
+    ideal = case({"iso_grade": None}, base).simulate["system"]
+    assert ideal.pair.pinion.errors is None and ideal.pair.wheel.errors is None
+    assert case({"iso_grade": None}, base).key == case({}).key  # ideal teeth: the key of the plain case
+    reseeded = case({"error_seed": 9}, base)
+    assert reseeded.simulate["system"].pair.wheel.errors == gearsim.ToothErrors.iso1328(5, seed=9)
+    # not set by the case: the base gears' values, read on the pinion
+    assert (case({}, base).value("iso_grade"), case({}, base).value("error_seed")) == (5, 1)
+    assert (case({}).value("iso_grade"), case({}).value("tip_relief")) == (None, 0.0)
+
+
+def test_tip_relief_on_both_gears_keeps_their_root_relief():
+    root = gearsim.ToothModification(root_relief=1e-6, root_relief_length=1e-3)
+    base = BASE.replace(pair=pair_with(modification=root))
+    c = case({"tip_relief": 4e-6, "tip_relief_length": 3e-3, "relief_shape": "parabolic"}, base)
+    want = gearsim.ToothModification(4e-6, 3e-3, 1e-6, 1e-3, "parabolic")
+    pair = c.simulate["system"].pair
+    assert pair.pinion.modification == pair.wheel.modification == want
+    ds = gearsim.sweep(base, [{"tip_relief": 4e-6, "tip_relief_length": 3e-3, "relief_shape": "parabolic",
+                               "duration": 0.03}], features=F, progress=False)
+    assert ds.rms.values[0] == features_of(BASE.replace(pair=pair_with(modification=want)))["rms"]
+    assert ds.relief_shape.values.tolist() == ["parabolic"]
+
+
+def test_a_ramp_runs_through_the_record_from_start_to_end_rpm():
+    c = case({"speed_profile": "ramp", "start_rpm": 2000.0, "end_rpm": 3000.0})
+    assert c.simulate["speed"] == gearsim.SpeedProfile.ramp(2000.0, 3000.0, 0.03)
+    # the features' orders at the record's mean speed
+    assert math.isclose(c.simulate["system"].pinion_rpm, 2500.0, rel_tol=1e-12)
+    assert c.value("pinion_rpm") == c.simulate["system"].pinion_rpm
+    # with a transient the same line runs back over it: the record still starts at start_rpm
+    t = case({"speed_profile": "ramp", "start_rpm": 2000.0, "end_rpm": 3000.0, "transient": 0.015})
+    speed = t.simulate["speed"]
+    rpm = np.asarray(speed.omega(np.array([0.0, 0.015, 0.045]))) * 30 / np.pi
+    np.testing.assert_allclose(rpm, [1500.0, 2000.0, 3000.0], rtol=1e-12)
+    ds = gearsim.sweep(BASE, [{"speed_profile": "ramp", "start_rpm": 2000.0, "end_rpm": 3000.0, "duration": 0.03}],
+                       features=F, progress=False)
+    want = features_of(gearsim.System.paper(pinion_rpm=2500.0), speed=gearsim.SpeedProfile.ramp(2000, 3000, 0.03))
+    assert ds.rms.values[0] == want["rms"]
+    assert ds.speed_profile.values.tolist() == ["ramp"] and ds.end_rpm.values.tolist() == [3000.0]
+
+
+def test_a_sinusoidal_speed_swings_about_pinion_rpm_and_enters_the_key():
+    c = case({"speed_profile": "sinusoidal", "pinion_rpm": 3000.0, "speed_amplitude_rpm": 100.0,
+              "speed_frequency": 40.0})
+    assert c.simulate["speed"] == gearsim.SpeedProfile.sinusoidal(3000.0, 100.0, 40.0)
+    assert c.key != case({"pinion_rpm": 3000.0}).key
+    # a constant profile is the case without one, key and all
+    assert case({"speed_profile": "constant"}).key == case({}).key and case({}).simulate["speed"] is None
+    assert math.isnan(case({}).value("speed_frequency")) and case({}).value("speed_profile") == "constant"
+
+
+CASES = [
+    {"duration": 0.03},
+    {"iso_grade": None, "tip_relief": 3e-6, "tip_relief_length": 3e-3, "duration": 0.03},
+    {"iso_grade": 5, "error_seed": 2**63 + 5, "duration": 0.03},
+    {"speed_profile": "ramp", "start_rpm": 2400.0, "end_rpm": 2800.0, "duration": 0.03},
+    {"speed_profile": "sinusoidal", "speed_amplitude_rpm": 50.0, "speed_frequency": 35.0, "duration": 0.03},
+]
+
+
+def interrupted_after(n):
+    def m(func, jobs):
+        for i, job in enumerate(jobs):
+            if i == n:
+                raise KeyboardInterrupt
+            yield func(job)
+    return m
+
+
+def test_the_store_records_the_new_parameters_and_resumes(tmp_path):
+    store = tmp_path / "s"
+    reference = gearsim.sweep(BASE, CASES, features=F, batch_size=2, progress=False)
+    assert reference.iso_grade.dtype == float and reference.iso_grade.values[2] == 5
+    assert np.isnan(reference.iso_grade.values[[0, 1, 3, 4]]).all()
+    # NaN would round the seed: objects, None for the ideal gears
+    assert reference.error_seed.values.tolist() == [None, None, 2**63 + 5, None, None]
+    assert np.isnan(reference.start_rpm.values[[0, 1, 2, 4]]).all() and reference.start_rpm.values[3] == 2400.0
+    assert reference.speed_profile.values.tolist() == ["constant", "constant", "constant", "ramp", "sinusoidal"]
+    with pytest.raises(KeyboardInterrupt):
+        gearsim.sweep(BASE, CASES, features=F, batch_size=2, store=store, map=interrupted_after(1), progress=False)
+    ran = []
+
+    def counting(func, jobs):
+        for job in jobs:
+            ran.extend(c.index for c in job.cases)
+            yield func(job)
+
+    xr.testing.assert_identical(gearsim.sweep(BASE, CASES, features=F, batch_size=2, store=store, map=counting,
+                                              progress=False), reference)
+    assert len(ran) == 3  # the first batch of two was kept
+    # the parameters are stored as given: None as null, the seed above 2**63 exactly
+    stored = [c["parameters"] for g in store.glob("batch-*")
+              for c in json.loads(json.loads((g / "zarr.json").read_text())["attributes"]["cases"])]
+    assert sorted(stored, key=json.dumps) == sorted(CASES, key=json.dumps)
+    opened = gearsim.open_sweep(store).sortby("case_key")
+    want = reference.sortby("case_key")
+    assert opened.error_seed.values.tolist() == want.error_seed.values.tolist()  # an exact int, not a float
+    assert np.array_equal(opened.rms.values, want.rms.values)
+
+
+def test_none_is_nan_among_numbers_in_the_dataset():
+    ds = gearsim.sweep(BASE, {"iso_grade": [None, 6], "duration": 0.03}, features=F, progress=False)
+    assert ds.iso_grade.dtype == float and np.isnan(ds.iso_grade.values[0]) and ds.iso_grade.values[1] == 6
+
+
+@pytest.mark.parametrize("params, error, message", [
+    ({"iso_grad": 6}, ParameterError, (r"'iso_grad' is not a sweep parameter; valid: .*iso_grade, error_seed, "
+                                      r"tip_relief, tip_relief_length, relief_shape, .*speed_profile, start_rpm")),
+    ({"iso_grade": 6.0}, ParameterTypeError, r"iso_grade must be an int, got float 6.0; pass 6"),
+    ({"iso_grade": "6"}, ParameterTypeError, r"iso_grade must be an int, got str '6'"),
+    ({"iso_grade": 12}, ParameterError, r"iso_grade = 12 is out of range: an integer 1 <= iso_grade <= 11"),
+    ({"iso_grade": 0}, ParameterError, r"iso_grade = 0 is out of range"),
+    ({"iso_grade": 6, "error_seed": -1}, ParameterError, r"error_seed = -1 is out of range: an integer 0 <= error_seed"),
+    ({"iso_grade": 6, "error_seed": 1.5}, ParameterTypeError, r"error_seed must be an int, got float 1.5"),
+    ({"iso_grade": None, "error_seed": 3}, ParameterError, r"error_seed = 3 does not apply to this case: iso_grade = None"),
+    ({"error_seed": 3}, ParameterError, r"error_seed = 3 does not apply to this case: the base system's gears are ideal"),
+    ({"tip_relief": "4e-6", "tip_relief_length": 3e-3}, ParameterTypeError, r"tip_relief must be a real number, got str"),
+    ({"tip_relief": -1e-6, "tip_relief_length": 3e-3}, ParameterError, (r"tip_relief = -1e-06 is out of range: a finite "
+                                                                      r"number >= 0 \(m\)")),
+    ({"tip_relief": 4e-6}, ParameterError, r"tip_relief_length = 0.0 is out of range: > 0 \(m\) when the relief"),
+    ({"tip_relief": 4e-6, "tip_relief_length": 0.1}, ParameterError, (r"tip_relief_length \+ root_relief_length = 0.1 "
+                                                                     r"is out of range: at most the path of contact")),
+    ({"tip_relief": 4e-6, "tip_relief_length": 3e-3, "relief_shape": "cubic"}, ParameterError,
+     r"relief_shape = 'cubic' is not one of 'linear', 'parabolic'"),
+    ({"relief_shape": 2}, ParameterTypeError, r"relief_shape must be a str"),
+    ({"speed_profile": "rampp"}, ParameterError, r"speed_profile = 'rampp' is not one of 'constant', 'ramp', 'sinusoidal'"),
+    ({"start_rpm": 1000.0}, ParameterError, (r"start_rpm = 1000.0 does not apply to this case: a parameter of "
+                                            r"speed_profile = 'ramp', not 'constant'")),
+    ({"speed_profile": "ramp", "start_rpm": 1000.0, "end_rpm": 2000.0, "speed_frequency": 3.0}, ParameterError,
+     r"speed_frequency = 3.0 does not apply to this case: a parameter of speed_profile = 'sinusoidal', not 'ramp'"),
+    ({"speed_profile": "ramp", "start_rpm": 1000.0}, ParameterError,
+     r"speed_profile = 'ramp' needs start_rpm and end_rpm: end_rpm not given"),
+    ({"speed_profile": "ramp", "start_rpm": 2000.0, "end_rpm": 3000.0, "pinion_rpm": 2400.0}, ParameterError,
+     r"pinion_rpm = 2400.0 does not apply to this case: a ramp runs from start_rpm to end_rpm"),
+    ({"speed_profile": "ramp", "start_rpm": -1.0, "end_rpm": 3000.0}, ParameterError,
+     r"start_rpm = -1.0 is out of range: a finite number > 0 \(rev/min\)"),
+    ({"speed_profile": "ramp", "start_rpm": "fast", "end_rpm": 3000.0}, ParameterTypeError,
+     r"start_rpm must be a real number, got str"),
+    ({"speed_profile": "ramp", "start_rpm": 1000.0, "end_rpm": 3000.0, "transient": 0.05}, ParameterError,
+     (r"start_rpm = 1000.0, end_rpm = 3000.0 and transient = 0.05 are out of range: the ramp extended back over the "
+     r"transient starts at -2333.33 rev/min")),
+    ({"speed_profile": "sinusoidal", "speed_amplitude_rpm": 2400.0, "speed_frequency": 5.0}, ParameterError,
+     r"speed_amplitude_rpm = 2400.0 is out of range: 0 <= speed_amplitude_rpm < pinion_rpm = 2400.0"),
+    ({"speed_profile": "sinusoidal", "speed_amplitude_rpm": 100.0, "speed_frequency": 0.0}, ParameterError,
+     r"speed_frequency = 0.0 is out of range: a finite number > 0 \(Hz\)"),
+    ({"speed_profile": "sinusoidal", "speed_amplitude_rpm": 100.0, "speed_frequency": True}, ParameterTypeError,
+     r"speed_frequency must be a real number, got bool"),
+    ({"motor_torque": None}, ParameterTypeError, r"motor_torque must be a number or a string, got NoneType None"),
+])
+def test_bad_values_are_named_before_anything_runs(params, error, message, tmp_path):
+    with pytest.raises(error, match=r"^case 0( \(.*\))?: " + message):
+        gearsim.sweep(BASE, [{"duration": 0.03, **params}], features=F, store=tmp_path / "s", progress=False)
+    assert not (tmp_path / "s").exists()
+
+
+def test_a_toml_sweep_takes_the_new_keys(tmp_path):
+    from gearsim.cli import main
+
+    cfg = tmp_path / "real.toml"
+    cfg.write_text('[grid]\niso_grade = [5, 6]\nerror_seed = 1\nspeed_profile = "sinusoidal"\n'
+                   'speed_amplitude_rpm = 60.0\nspeed_frequency = 20.0\nduration = 0.03\n'
+                   '[features]\nindicators = ["rms"]\n')
+    assert main(["sweep", str(cfg), "--store", str(tmp_path / "s")]) == 0
+    ds = gearsim.open_sweep(tmp_path / "s")
+    assert sorted(ds.iso_grade.values.tolist()) == [5, 6] and set(ds.speed_profile.values.tolist()) == {"sinusoidal"}
