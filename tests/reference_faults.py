@@ -51,8 +51,9 @@ evaluates a strip through two views of a reference_contact Slot (``drive_view`` 
 used unchanged.
 
 Friction: ``friction_split="stiffness"`` only (each strip's |N_i|; aggregate |N| k_j/K, 0 for
-a pair that carries nothing); ``"equal"`` and ``"single"`` share |N| by pair and do not say
-what a pair that a fault removes gets, so the reference refuses them with faults.
+a pair that carries nothing). ``"equal"`` and ``"single"`` share |N| among the pairs that
+carry (docs/faults.md); the reference leaves them out and test_fault_reference.py holds the
+two kernel paths equal on them instead.
 
 ``contact_lost``: some instant at which no strip is closed (an empty strip set included: a
 broken tooth alone in the mesh); aggregate path: a segment with K = 0, or the backlash region

@@ -10,9 +10,9 @@ tests/reference_contact.py and tests/reference_dynamics.py).
 * ``test_fault_flags_and_counts``: contact_lost, back_contact, the event and segment counts,
   and what each case is meant to exercise (free flight, pit strip events, ...).
 * ``test_refcheck_*``: checks of the reference alone.
-* Minimal reproductions of two kernel defects, marked xfail(strict=True): the start state
-  of the per-pair path drops a pair that a fault removes from K(0), and the "equal" and
-  "single" friction splits treat a pair that carries nothing differently on the two paths.
+* Two rules this reference found broken, held since they were mended: the start state of
+  the per-pair path keeps a pair that a fault removes in K(0), and the "equal" and "single"
+  friction splits share among the pairs that carry, the same on both paths.
 
 Runs are 1.2-3.5 mesh periods at 2400 rpm, 50 kHz (the start transient still runs, which is
 fine for a comparison); the faulty teeth are pinion/wheel tooth 0-2, which mesh in the run
@@ -248,8 +248,6 @@ def test_fault_start_state_with_a_fault_at_t0(faults):
     assert np.max(np.abs(np.asarray(r.initial_state) - z0) / scale) < 1e-12, (du, r.initial_state - z0)
 
 
-@pytest.mark.xfail(strict=True, reason="kernel defect: simulate.rs static_offset, per-pair branch, sums K(0) "
-                                       "over the pairs that have strips only")
 @pytest.mark.parametrize("faults", [
     pytest.param([Broken(0), Spall(7.8e-3, 1e-3, FACE / 2, 50e-6, tooth=3)], id="broken"),
     pytest.param([Chip(1.5e-3, tooth=0, gear="wheel"), Spall(7.8e-3, 1e-3, FACE / 2, 50e-6, tooth=3)], id="wheel-chip"),
@@ -274,9 +272,7 @@ def test_fault_start_state_per_pair_path_keeps_ideal_K0(faults):
     assert shift == pytest.approx(du, rel=1e-9)             # gearsim: 0.0
 
 
-@pytest.mark.parametrize("split", ["stiffness",
-                                   pytest.param("equal", marks=pytest.mark.xfail(strict=True, reason="kernel defect")),
-                                   pytest.param("single", marks=pytest.mark.xfail(strict=True, reason="kernel defect"))])
+@pytest.mark.parametrize("split", ["stiffness", "equal", "single"])
 def test_fault_friction_split_same_on_both_paths(split):
     """Minimal reproduction, no reference needed. Pinion tooth 1 broken, mu = 0.05; the second
     run adds a pit on tooth 10, which does not mesh before 10 ms, so both runs are the same

@@ -318,16 +318,17 @@ impl GearModel {
         if p.friction_coefficient > 0.0 {
             let mu = p.friction_coefficient;
             let load = force.abs();
-            let pairs = mode.pairs.max(1) as f64;
+            // the equal and single splits share the load among the pairs that carry (those
+            // with strips; a fault can leave one with none), a pair's first strip taking its
+            // share; the single split gives it all to the newest carrying pair
+            let first = |e: usize| e == 0 || mode.parent[e - 1] != mode.parent[e];
+            let pairs = (0..mode.elements).filter(|&e| first(e)).count().max(1) as f64;
             for e in 0..mode.elements {
                 let j = mode.parent[e] as usize;
-                // the equal and single splits share the load by pair: a pair's first strip
-                // takes its share
-                let first = e == 0 || mode.parent[e - 1] as usize != j;
                 let share = match p.friction_split {
                     FrictionSplit::Stiffness => n[e].abs(),
-                    FrictionSplit::Equal => f64::from(first) * load / pairs,
-                    FrictionSplit::Single => f64::from(first && j == 0) * load,
+                    FrictionSplit::Equal => f64::from(first(e)) * load / pairs,
+                    FrictionSplit::Single => f64::from(e == 0) * load,
                 };
                 let f = -mu * share * mode.sign[j];
                 out.friction += f;

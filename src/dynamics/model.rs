@@ -306,12 +306,20 @@ impl GearModel {
         let mu = p.friction_coefficient;
         let load = out.force.abs();
         let stiffness = out.stiffness;
+        // the equal and single splits share among the pairs that carry: all of them for
+        // ideal teeth, fewer where a fault leaves a pair without stiffness
+        let (carrying, newest) = if self.faults.is_some() {
+            let c = k[..mode.pairs].iter().filter(|&&x| x > 0.0).count();
+            (c.max(1), k[..mode.pairs].iter().position(|&x| x > 0.0).unwrap_or(0))
+        } else {
+            (mode.pairs, 0)
+        };
         for j in 0..mode.pairs {
             let share = match p.friction_split {
                 FrictionSplit::Stiffness => load * k[j] / stiffness,
-                FrictionSplit::Equal => load / mode.pairs as f64,
+                FrictionSplit::Equal => f64::from(k[j] > 0.0 || self.faults.is_none()) * load / carrying as f64,
                 FrictionSplit::Single => {
-                    if j == 0 {
+                    if j == newest {
                         load
                     } else {
                         0.0

@@ -218,7 +218,8 @@ fn static_offset(model: &GearModel, n0: f64) -> f64 {
     }
     let mut k = [0.0; MAX_ELEMENTS];
     let mut e = [0.0; MAX_ELEMENTS];
-    let mut total = 0.0;
+    // K(0) of ideal teeth: every pair, also one a fault keeps from carrying
+    let total: f64 = kp[..mode.pairs].iter().sum();
     let count = if model.contact.is_some() {
         let mut g = [0.0; 2 * MAX_ELEMENTS];
         // at z = 0 and b = 0 the drive boundary is -e: evaluate it with the backlash removed
@@ -227,13 +228,11 @@ fn static_offset(model: &GearModel, n0: f64) -> f64 {
         for i in 0..mode.elements {
             k[i] = kp[mode.parent[i] as usize] * mode.fraction[i];
             e[i] = -g[2 * i];
-            total += kp[mode.parent[i] as usize] * f64::from(i == 0 || mode.parent[i - 1] != mode.parent[i]);
         }
         mode.elements
     } else {
         for j in 0..mode.pairs {
             k[j] = kp[j] * mode.scale[j];
-            total += kp[j];
         }
         mode.pairs
     };
