@@ -216,3 +216,37 @@ def test_a_toml_sweep_takes_the_new_keys(tmp_path):
     assert main(["sweep", str(cfg), "--store", str(tmp_path / "s")]) == 0
     ds = gearsim.open_sweep(tmp_path / "s")
     assert sorted(ds.iso_grade.values.tolist()) == [5, 6] and set(ds.speed_profile.values.tolist()) == {"sinusoidal"}
+
+
+def test_fault_keys_resolve_into_the_faults_simulate_takes():
+    spall = case({"fault": "spall", "spall_position": 7.5e-3, "spall_length": 1e-3, "spall_width": 10e-3,
+                  "spall_depth": 50e-6, "fault_tooth": 3})
+    assert spall.simulate["faults"] == (gearsim.Spall(7.5e-3, 1e-3, 10e-3, 50e-6, tooth=3),)
+    chip = case({"fault": "chipped_tooth", "chip_height": 1e-3, "fault_gear": "wheel", "crack_depth": 1e-3})
+    assert chip.simulate["faults"] == (gearsim.ChippedTooth(1e-3, gear="wheel"),) and chip.simulate["crack"] is not None
+    broken = case({"fault": "broken_tooth"})
+    assert broken.simulate["faults"] == (gearsim.BrokenTooth(),)
+    healthy = case({})
+    assert healthy.simulate["faults"] == () and case({"fault": "none"}).key == healthy.key
+    assert len({spall.key, chip.key, broken.key, healthy.key}) == 4
+    assert (spall.value("fault"), healthy.value("fault"), math.isnan(healthy.value("chip_height"))) == ("spall", "none", True)
+    # the features of a swept broken tooth are those of a plain simulate() of it
+    ds = gearsim.sweep(BASE, [{"fault": "broken_tooth", "duration": 0.03}], features=F, progress=False)
+    want = features_of(BASE, faults=[gearsim.BrokenTooth()])
+    assert float(ds["kurtosis"][0]) == want["kurtosis"]
+
+
+@pytest.mark.parametrize("params, error, message", [
+    ({"fault": "pit"}, ParameterError, r"fault = 'pit' is not one of 'none', 'spall'"),
+    ({"fault": "spall", "spall_position": 7.5e-3}, ParameterError, r"needs spall_length, spall_width, spall_depth"),
+    ({"fault": "broken_tooth", "chip_height": 1e-3}, ParameterError, r"chip_height = 0\.001 does not apply"),
+    ({"spall_depth": 1e-5}, ParameterError, r"spall_depth = 1e-05 does not apply to this case: fault = 'none'"),
+    ({"fault_tooth": 2}, ParameterError, r"fault_tooth = 2 does not apply"),
+    ({"fault": "broken_tooth", "fault_tooth": 25}, ParameterError, r"tooth = 25 .*< 25"),
+    ({"fault": "chipped_tooth", "chip_height": 5e-3}, ParameterError, r"ChippedTooth height = 0\.005 .*BrokenTooth"),
+    ({"fault": "broken_tooth", "fault_gear": "shaft"}, ParameterError, r"fault_gear = 'shaft' is not one of"),
+    ({"fault": "chipped_tooth", "chip_height": "1"}, ParameterTypeError, r"ChippedTooth height must be a real number"),
+])
+def test_bad_fault_keys_are_named(params, error, message):
+    with pytest.raises(error, match=message):
+        case(params)

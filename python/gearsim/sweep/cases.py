@@ -22,6 +22,7 @@ from ..dynamics.system import System, _with_pinion_rpm
 from ..errors import ParameterError, ParameterTypeError
 from ..features import Features
 from ..stiffness.crack import Crack
+from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall
 from ..stiffness.geometry import GearPair
 from ..stiffness.modification import ToothModification
 from ..stiffness.tooth_errors import ToothErrors
@@ -39,10 +40,13 @@ _RELIEF = {"tip_relief": "tip_relief", "tip_relief_length": "tip_relief_length",
 #: The nominal speed: each profile and the parameters it takes (all of them, none optional).
 _SPEEDS = {"constant": (), "ramp": ("start_rpm", "end_rpm"), "sinusoidal": ("speed_amplitude_rpm", "speed_frequency")}
 _SPEED = ("speed_profile",) + tuple(n for names in _SPEEDS.values() for n in names)
-# Faults: today the root crack (crack_*). Other kinds of fault will be chosen by a `fault` key
-# placed here, resolved in _resolve beside the crack into what simulate() takes.
+#: The other faults: ``fault`` names the kind, each kind takes its sizes (case name -> field).
+_FAULTS = {"none": {}, "spall": {"spall_position": "position", "spall_length": "length", "spall_width": "width",
+                                 "spall_depth": "depth"},
+           "chipped_tooth": {"chip_height": "height"}, "broken_tooth": {}}
+_FAULT = ("fault", "fault_tooth", "fault_gear") + tuple(n for sizes in _FAULTS.values() for n in sizes)
 #: Every name a sweep case may set.
-PARAMETERS = (_SYSTEM + ("pinion_rpm",) + _ERRORS + tuple(_RELIEF) + tuple(_CRACK) + _SPEED + _SIMULATE
+PARAMETERS = (_SYSTEM + ("pinion_rpm",) + _ERRORS + tuple(_RELIEF) + tuple(_CRACK) + _FAULT + _SPEED + _SIMULATE
               + tuple(_MEASURE))
 _SIM_DEFAULTS = {k: p.default for k, p in inspect.signature(simulate).parameters.items() if k in _SIMULATE}
 _SIM_DEFAULTS["duration"] = 0.1
@@ -80,6 +84,8 @@ class _Case:
             if name in _ERRORS:
                 return None if pinion.errors is None else getattr(pinion.errors, "grade" if name == "iso_grade" else "seed")
             return getattr(pinion.modification or ToothModification(), _RELIEF[name])
+        if name in _FAULT:  # a fault's sizes are set by every case that has one
+            return "none" if name == "fault" else "pinion" if name == "fault_gear" else 0 if name == "fault_tooth" else math.nan
         if name in _SPEED:  # a profile's parameters are set by every case that has one
             return "constant" if name == "speed_profile" else math.nan
         if name in _SIMULATE:
@@ -198,6 +204,25 @@ def _with_teeth(system: System, params: dict[str, Any]) -> System:
     return system.replace(pair=GearPair(*(replace(g, **c) for g, c in zip(gears, changes))))
 
 
+def _fault(params: dict[str, Any]) -> tuple[Any, ...]:
+    """The case's fault besides the crack, as ``faults=`` of :func:`simulate` takes it."""
+    kind = params.get("fault", "none")
+    v.choice("fault", kind, tuple(_FAULTS))
+    sizes = _FAULTS[kind]
+    for name in _FAULT[1:]:
+        if name in params and name not in sizes and (kind == "none" or name not in ("fault_tooth", "fault_gear")):
+            raise _not_for(name, params[name], f"fault = {kind!r}" + (f" takes {', '.join(sizes)}" if sizes else ""))
+    if kind == "none":
+        return ()
+    missing = [n for n in sizes if n not in params]
+    if missing:
+        raise ParameterError(f"fault = {kind!r} needs {', '.join(missing)} (m)")
+    cls = {"spall": Spall, "chipped_tooth": ChippedTooth, "broken_tooth": BrokenTooth}[kind]
+    where = {"tooth": params.get("fault_tooth", 0), "gear": params.get("fault_gear", "pinion")}
+    with v.named({"tooth": "fault_tooth", "gear": "fault_gear"}):
+        return (cls(**{field: params[n] for n, field in sizes.items()}, **where),)
+
+
 def _resolve(base: System, index: int, params: dict[str, Any], features: Features, keep_signals: bool) -> _Case:
     unknown = [k for k in params if k not in PARAMETERS]
     if unknown:
@@ -213,12 +238,13 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     depth = params.get("crack_depth", 0.0)
     if v.real("crack_depth", depth, "a crack length >= 0 (m)") != 0:
         crack = Crack(**{_CRACK[k]: x for k, x in params.items() if k in _CRACK})
+    faults = _fault(params)
     sim = {k: params[k] for k in _SIMULATE if k in params}
     sim.setdefault("duration", _SIM_DEFAULTS["duration"])
     if isinstance(sim.get("outputs"), str):  # a case's value is a scalar: names separated by commas
         sim["outputs"] = tuple(n.strip() for n in sim["outputs"].split(","))
     speed = _run_speed(kind, record_ramp, params, system, sim.get("transient", _SIM_DEFAULTS["transient"]))
-    job = _prepare(system, crack=crack, speed=speed, **sim)  # validates every simulate() argument now
+    job = _prepare(system, crack=crack, speed=speed, faults=faults, **sim)  # validates every simulate() argument now
     features.check(job.system, job.fs, job.count)
     if job.kept is not None and ("mesh_deflection" if features.signal == "dte" else features.signal) not in job.kept.names:
         raise ParameterError(f"outputs = {params['outputs']!r} does not keep {features.signal!r}, the signal the features are "
@@ -233,7 +259,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
         raise ParameterError(f"noise_level = {meas['noise_level']} is out of range: a number >= 0")
     if meas["noise_seed"] is not None:
         v.integer("noise_seed", meas["noise_seed"], 0)
-    sim_args = {"system": system, "crack": crack, "speed": speed, **sim}
+    sim_args = {"system": system, "crack": crack, "speed": speed, "faults": faults, **sim}
     from .. import __version__
 
     spec = {
@@ -247,6 +273,8 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     }
     if speed is not None:  # only then: the keys of constant-speed cases stay those stored before profiles
         spec["speed"] = speed.to_dict()
+    if faults:  # likewise for the cases without faults
+        spec["faults"] = [f.to_dict() for f in faults]
     key = hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()
     if meas["noise_seed"] is None:  # reproducible noise without a seed: one from the case itself
         meas["noise_seed"] = int(key[:15], 16)

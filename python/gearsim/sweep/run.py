@@ -61,6 +61,12 @@ def sweep(
     - the crack: ``crack_depth`` (m; 0, the default, is a healthy pair), ``crack_angle``
       (rad), ``crack_tooth``, ``crack_gear``, ``crack_measured_from`` (see
       :class:`gearsim.Crack`);
+    - another fault on one tooth (docs/faults.md), which combines with the crack:
+      ``fault`` ``"none"`` (the default), ``"spall"`` with ``spall_position`` (m from N1
+      along the line of action), ``spall_length``, ``spall_width`` and ``spall_depth`` (m),
+      ``"chipped_tooth"`` with ``chip_height`` (m) or ``"broken_tooth"``, on ``fault_tooth``
+      (default 0) of ``fault_gear`` (default ``"pinion"``); see :class:`gearsim.Spall`,
+      :class:`gearsim.ChippedTooth`, :class:`gearsim.BrokenTooth`;
     - the nominal speed (:class:`gearsim.SpeedProfile`): ``speed_profile`` ``"constant"``
       (the default: ``pinion_rpm``), ``"ramp"`` with ``start_rpm`` and ``end_rpm`` (rev/min,
       linear from the start of the record to its end, the same line extended back over the
@@ -79,7 +85,7 @@ def sweep(
     A parameter that does not apply to its case (``start_rpm`` without a ramp, ``error_seed``
     with ideal teeth) is refused rather than ignored. None is a value for ``iso_grade`` and for
     the parameters whose default is None (``noise_seed``, ``transfer_frequency``, ``atol``,
-    ``outputs``). Faults other than the crack are not modelled yet.
+    ``outputs``).
 
     Cases are validated first, then run in batches of ``batch_size``: each batch is one
     :func:`gearsim.simulate_many` call followed by :class:`Features` on each record, all in
