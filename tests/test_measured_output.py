@@ -157,3 +157,13 @@ def test_filtering_in_chunks_changes_nothing(monkeypatch):
     for name in ("states", "accelerations", "mesh_force", "friction_force", "mesh_stiffness", "mesh_deflection"):
         a, b = getattr(whole, name), getattr(chunked, name)
         np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * np.abs(a).max(), err_msg=name)
+
+
+def test_the_measured_stiffness_is_the_model_stiffness_at_the_samples():
+    # K is a model input, not a transducer signal: unfiltered, it equals the point samples'
+    # (a filtered step would ring below 0 where a broken tooth leaves K = 0)
+    kw = dict(duration=0.03, transient=0.01, faults=[gearsim.BrokenTooth(0)], outputs=("mesh_stiffness", "y_p_acc"))
+    measured = gearsim.simulate(gearsim.System.paper(), output="measured", **kw)
+    points = gearsim.simulate(gearsim.System.paper(), output="points", **kw)
+    assert np.array_equal(measured.mesh_stiffness, points.mesh_stiffness)
+    assert measured.mesh_stiffness.min() == 0.0

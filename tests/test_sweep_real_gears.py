@@ -250,3 +250,11 @@ def test_fault_keys_resolve_into_the_faults_simulate_takes():
 def test_bad_fault_keys_are_named(params, error, message):
     with pytest.raises(error, match=message):
         case(params)
+
+
+def test_indicators_of_the_synchronous_average_are_refused_at_varying_speed():
+    ramp = {"speed_profile": "ramp", "start_rpm": 1200.0, "end_rpm": 2400.0, "duration": 0.05}
+    with pytest.raises(ParameterError, match=r"indicators = \['fm4'\] come from the time-synchronous average"):
+        _resolve(BASE, 0, ramp, gearsim.Features(indicators=("rms", "fm4")), False)
+    _resolve(BASE, 0, ramp, F, False)  # the record's own statistics are fine
+    _resolve(BASE, 0, {"duration": 0.05}, gearsim.Features(indicators=("fm4",)), False)

@@ -23,6 +23,8 @@ __all__ = ["Features", "band_energies", "transfer_path", "measure"]
 
 #: Every scalar condition indicator of :class:`gearsim.Indicators`.
 INDICATORS = tuple(f.name for f in fields(Indicators) if f.name != "revolutions")
+#: The indicators computed from the time-synchronous average (the rest are of the record).
+_SYNCHRONOUS = ("fm0", "fm4", "m6a", "m8a", "na4", "nb4", "energy_ratio", "sideband_energy_ratio")
 
 
 @dataclass(frozen=True)
@@ -118,10 +120,17 @@ class Features:
         s = response.system
         return s.pinion_rotation_frequency if self.gear == "pinion" else s.wheel_rotation_frequency
 
-    def check(self, system: Any, fs: float, samples: int) -> None:
+    def check(self, system: Any, fs: float, samples: int, varying_speed: bool = False) -> None:
         """Raise :class:`~gearsim.errors.ParameterError` when a record of ``samples`` samples
         at ``fs`` cannot give these features (a revolution for the indicators, lines below
-        fs/2)."""
+        fs/2; with ``varying_speed``, no indicator of the time-synchronous average, which is
+        taken at a constant speed)."""
+        synchronous = [n for n in self.indicators if n in _SYNCHRONOUS]
+        if varying_speed and synchronous:
+            raise ParameterError(
+                f"indicators = {synchronous!r} come from the time-synchronous average at a constant speed, which a "
+                "varying speed profile smears: keep to the record's statistics ('rms', 'peak', 'peak_to_peak', "
+                "'crest_factor', 'kurtosis') for such cases (order tracking is not part of gearsim yet)")
         if self.indicators:
             f_rot = system.pinion_rotation_frequency if self.gear == "pinion" else system.wheel_rotation_frequency
             if samples < fs / f_rot - 1e-9:

@@ -61,7 +61,7 @@ impl MeasuredFrom {
 pub fn check_tooth(tooth: i64, gear: CrackedGear, teeth: Option<u32>) -> Result<u32> {
     let limit = match teeth {
         Some(z) => format!("0 <= tooth < {z} (the {gear}'s teeth)"),
-        None => "an integer >= 0 (below the cracked gear's tooth count)".into(),
+        None => format!("an integer >= 0 (below the {gear}'s tooth count)"),
     };
     match u32::try_from(tooth) {
         Ok(t) if teeth.is_none_or(|z| t < z) => Ok(t),

@@ -96,10 +96,10 @@ def simulate(
         second difference of its coordinate; the mesh force and the friction force are
         m_p z'' + c_b z' + k_b z of the averages of y_p and x_p (the pinion's equations of
         motion, which the record therefore meets exactly). The rates, from first
-        differences of the coordinates, keep about f dt of their folds; the coordinates,
-        the mesh deflection and the stiffness, with no integral in the record, keep them all
-        (little for the smooth coordinates and deflection; the stiffness jumps and folds as
-        in point samples). Every signal has the same response in the band: the FIR's times
+        differences of the coordinates, keep about f dt of their folds; the coordinates and
+        the mesh deflection, with no integral in the record, keep them all (little, as they
+        are smooth). The mesh stiffness, a model input rather than a measured signal, is
+        K at the sample times, unfiltered (as with "points"). Every signal has the same response in the band: the FIR's times
         sinc^2(pi f dt), a droop of 3.3e-4 at 0.05 fs and 2.1 % at 0.4 fs (the rates and
         the others match it to 1e-3 and 3e-4 there). The filter needs 1.25 ms of solution
         before the first sample; a record that starts earlier holds the first average
@@ -421,6 +421,11 @@ def _decimate(out: dict[str, Any], job: _Job) -> dict[str, Any]:
     def measured(name: str, dest: np.ndarray) -> None:
         source = _source(name)
         x = np.asarray(out["states"])[:, states.index(source)] if source in states else np.asarray(out[source])
+        if name == "mesh_stiffness":
+            # a model quantity no transducer records: K at the sample times; filtered, its
+            # steps would ring (below 0 where a broken tooth leaves K = 0) and arrive early
+            dest[:] = x[q * (first + np.arange(count)) - job.sampling.first]
+            return
         for j0 in range(0, count, _CHUNK):
             j1 = min(j0 + _CHUNK, count)
             a0, a1 = lo + q * j0 - half, lo + q * (j1 - 1) + half + 1

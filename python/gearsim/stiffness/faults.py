@@ -136,6 +136,13 @@ class BrokenTooth(_Fault):
     :func:`~gearsim.simulate` goes through the free flight and the impact of the next pair
     with events (``Response.contact_lost``).
 
+    The next pair meets only on its line of action, from the start of active contact: the
+    contact of its tip corner before that point, which a real gear makes once the pinion has
+    run ahead by more than the tip's clearance, is not modelled. The free flight therefore
+    lasts the whole single-contact stretch, and the impact it ends with is an upper bound: on
+    a heavily loaded pair the pinion runs ahead by a good part of a base pitch (a 21/63 pair
+    at 150 N m: 0.5 mm, mesh force peaks 10 to 20 times the static one).
+
     Parameters
     ----------
     tooth : int, default 0

@@ -245,7 +245,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
         sim["outputs"] = tuple(n.strip() for n in sim["outputs"].split(","))
     speed = _run_speed(kind, record_ramp, params, system, sim.get("transient", _SIM_DEFAULTS["transient"]))
     job = _prepare(system, crack=crack, speed=speed, faults=faults, **sim)  # validates every simulate() argument now
-    features.check(job.system, job.fs, job.count)
+    features.check(job.system, job.fs, job.count, varying_speed=speed is not None)
     if job.kept is not None and ("mesh_deflection" if features.signal == "dte" else features.signal) not in job.kept.names:
         raise ParameterError(f"outputs = {params['outputs']!r} does not keep {features.signal!r}, the signal the features are "
                              "computed from")
