@@ -341,7 +341,7 @@ def test_results_convert_and_plot():
     (lambda: gearsim.harris_map(PAPER, [10.0], gearsim.ToothModification()), ParameterTypeError, "modifications must be a sequence"),
     (lambda: gearsim.harris_map(PAPER, [10.0], [3e-6]), ParameterTypeError, r"modifications\[0\] must be"),
     (lambda: gearsim.harris_map(PAPER, [10.0], [gearsim.ToothModification(1e-6, 0.02)]), ParameterError,
-     r"^tip_relief_length \+ root_relief_length = 0\.02 is out of range"),
+     r"^tip_relief_length = 0\.02 is out of range: at most the path of contact g_alpha = 0\.00963"),
 ])
 def test_bad_input_is_named(call, error, match):
     with pytest.raises(error, match=match):

@@ -42,6 +42,7 @@ __all__ = [
     "simulate",
     "simulate_many",
     "check_design_torque",
+    "check_torque",
     "static_transmission_error",
     "transmission_error_map",
 ]
@@ -170,6 +171,8 @@ class _SystemLike(Protocol):
     def root_model(self) -> str: ...
     @property
     def transmission_error(self) -> tuple[tuple[float, float, float], ...]: ...
+    @property
+    def torque_fluctuation(self) -> tuple[tuple[float, float, float], ...]: ...
 
 def build_profile() -> str: ...
 def options() -> dict[str, tuple[str, ...]]: ...  # every string option: {parameter: valid names}
@@ -373,3 +376,4 @@ def transmission_error_map(
     crack: _CrackLike | None = None,
 ) -> dict[str, npt.NDArray[np.float64]]: ...  # peak_to_peak, mean: (modifications, torques)
 def check_design_torque(torque: float) -> None: ...
+def check_torque(pinion: _GearLike, wheel: _GearLike, name: str, torque: float) -> list[str]: ...  # N mm warnings

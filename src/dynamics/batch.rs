@@ -9,6 +9,7 @@ use super::params::DynamicsParams;
 pub use super::simulate::CaseError;
 use super::simulate::{self as kernel, Method, Record, Sampling, Tvms};
 use super::speed::SpeedProfile;
+use super::torque::TorqueHarmonic;
 use crate::error::GearError;
 use crate::options::options;
 use crate::signal::tfr;
@@ -48,6 +49,8 @@ pub struct Case {
     /// A varying nominal pinion speed; None (or a constant profile, which replaces
     /// `params.pinion_speed`) runs at constant speed, bit for bit as without it.
     pub speed: Option<SpeedProfile>,
+    /// The motor torque's fluctuation (docs/dynamics.md §17); empty for a constant torque.
+    pub torque_fluctuation: Vec<TorqueHarmonic>,
 }
 
 /// The caller's low-pass filtering and decimation of a record.
@@ -120,9 +123,10 @@ pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseE
     };
     let mut model = kernel::build_model(case.pinion, case.wheel, params, case.tvms, case.crack)?;
     model.set_speed(speed);
+    model.set_torque_fluctuation(&case.torque_fluctuation)?;
     let geometry = crate::stiffness::geometry::PairGeometry::new(case.pinion, case.wheel)?;
     model.attach_contact(&geometry, case.contact.clone())?;
-    let z0 = case.initial_state.unwrap_or_else(|| kernel::static_state(&model));
+    let z0 = case.initial_state.unwrap_or_else(|| kernel::start_state(&model));
     let ratio = kernel::stiffness_ratio(&model, &z0);
     let method = match case.method {
         MethodChoice::Dop853 => Method::Dop853,
@@ -189,6 +193,7 @@ mod tests {
             memory_limit: 1e9,
             decimation: None,
             speed: None,
+            torque_fluctuation: Vec::new(),
         }
     }
 
@@ -294,6 +299,31 @@ mod tests {
         // mesh periods at 20 -> 40 rev/s over 4 ms plus 40 rev/s for 6 ms: 3 segments per period
         // and the ramp's end: Theta(10 ms) / (2 pi / 25) = 7.5, so at least 22 segments
         assert!(out.record.segments >= 22, "{}", out.record.segments);
+    }
+
+    #[test]
+    fn a_torque_fluctuation_starts_on_its_rigid_motion_and_a_given_start_is_kept() {
+        let mut c = case(20.0, 0.0);
+        let base = run_case(&c, &|| false).unwrap();
+        c.torque_fluctuation = vec![TorqueHarmonic { amplitude: 2.0, frequency: 40.0, phase: 0.7 }];
+        let out = run_case(&c, &|| false).unwrap();
+        let model = kernel::build_model(c.pinion, c.wheel, c.params, c.tvms, None).unwrap();
+        let (angle, rate) = super::super::torque::rigid_start(&c.torque_fluctuation, model.feed_forward_inertia);
+        let rho = model.speed_ratio;
+        let d = out.initial_state - base.initial_state;
+        for (i, share) in [1.0, 1.0, rho, rho].into_iter().enumerate() {
+            assert!((d[i] - share * angle).abs() < 1e-15 && (d[8 + i] - share * rate).abs() < 1e-12, "{d}");
+        }
+        assert!((4..8).chain(12..16).all(|i| d[i] == 0.0), "{d}");
+        c.initial_state = Some(base.initial_state);
+        assert_eq!(run_case(&c, &|| false).unwrap().initial_state, base.initial_state);
+        // a zero amplitude acts as no fluctuation, bit for bit
+        c.initial_state = None;
+        c.torque_fluctuation[0].amplitude = 0.0;
+        assert_eq!(run_case(&c, &|| false).unwrap().record.states, base.record.states);
+        c.torque_fluctuation[0].frequency = -1.0;
+        let e = run_case(&c, &|| false).unwrap_err();
+        assert!(matches!(e, CaseError::Model(GearError::Parameter { name: "torque_fluctuation frequency", .. })), "{e:?}");
     }
 
     #[test]

@@ -9,4 +9,5 @@ pub mod params;
 pub mod record;
 pub mod simulate;
 pub mod speed;
+pub mod torque;
 pub mod tvms;

@@ -10,6 +10,7 @@ use super::contact::PairContact;
 use super::curve::StiffnessCurve;
 use super::params::{DeadZone, DynamicsParams, FrictionSplit, Load, MeshDamping};
 use super::speed::SpeedProfile;
+use super::torque::{self, TorqueHarmonic};
 use crate::ode::Rhs;
 use crate::stiffness::crack::CrackedGear;
 use nalgebra::SVector;
@@ -102,6 +103,9 @@ pub struct GearModel {
     /// acceleration's inertia terms and the motor's feed-forward.
     pub speed_ratio: f64,
     pub feed_forward_inertia: f64,
+    /// The motor torque's fluctuation (docs/dynamics.md §17), zero amplitudes dropped; empty
+    /// runs the constant torque by today's expressions exactly.
+    pub torque_fluctuation: Vec<TorqueHarmonic>,
 }
 
 impl GearModel {
@@ -126,6 +130,13 @@ impl GearModel {
     /// Sets a varying nominal speed (None: constant `p.pinion_speed`).
     pub fn set_speed(&mut self, speed: Option<SpeedProfile>) {
         self.speed = speed;
+    }
+
+    /// Sets the motor torque's fluctuation, its ranges checked.
+    pub fn set_torque_fluctuation(&mut self, list: &[TorqueHarmonic]) -> crate::error::Result<()> {
+        torque::check(list)?;
+        self.torque_fluctuation = torque::active(list);
+        Ok(())
     }
 
     /// Whether the pair that entered at mesh count `count` holds the cracked tooth.
@@ -305,7 +316,10 @@ impl GearModel {
         // theta = Theta + phi: each rotational equation gains -I Omega' (rho Omega' on the
         // wheel side), and the motor supplies the feed-forward I_tot,p Omega' that keeps the
         // rigid mode on the nominal rotation (docs/dynamics.md §16)
-        let tm = p.motor_torque + self.feed_forward_inertia * acc;
+        let mut tm = p.motor_torque + self.feed_forward_inertia * acc;
+        if !self.torque_fluctuation.is_empty() {
+            tm += torque::fluctuation(&self.torque_fluctuation, t);
+        }
         let acc_g = self.speed_ratio * acc;
         d[8] = (tm - tc1) * inv[0] - acc;
         d[9] = (tc1 - self.r_p * m.force + m.friction_moment_pinion) * inv[1] - acc;

@@ -4,6 +4,7 @@
 use crate::error::{GearError, Result, general, real};
 use crate::options::options;
 use crate::stiffness::geometry::PairGeometry;
+use crate::stiffness::transmission::implausible_torque;
 
 options! {
     /// Mesh damping law (docs/dynamics.md §5).
@@ -90,7 +91,9 @@ pub struct DynamicsParams {
     pub load: Load,
 }
 
-/// Bounds beyond which dynamic parameters are taken for a unit slip (warned, not refused).
+/// Bounds beyond which dynamic parameters are taken for a unit slip (warned, not refused);
+/// the torque's line-load bound is shared with the static transmission error
+/// (`stiffness::transmission::LINE_LOAD_MAX`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plausible {
     /// Backlash (half gap) in modules: real backlash is a few hundredths of a module
@@ -98,9 +101,6 @@ pub struct Plausible {
     pub backlash_modules_max: f64,
     /// Pitch-line velocity (m/s): the fastest turbine gears run at about 200 m/s.
     pub pitch_line_velocity_max: f64,
-    /// Tangential load per face width (N/m): hardened steel spur gears carry up to about
-    /// 2000 N/mm (2e6 N/m); 1e7 N/m is 5 times that (a torque in N mm, for example).
-    pub line_load_max: f64,
     /// Coefficient of sliding friction: lubricated gear teeth run at 0.02-0.1 and dry steel
     /// on steel at about 0.15-0.3 (Xu, Kahraman et al. 2007); far above, the friction moments
     /// can drive the model unstable.
@@ -111,7 +111,6 @@ pub struct Plausible {
 pub const PLAUSIBLE: Plausible = Plausible {
     backlash_modules_max: 1.0,
     pitch_line_velocity_max: 200.0,
-    line_load_max: 1e7,
     friction_coefficient_max: 0.3,
 };
 
@@ -187,18 +186,7 @@ impl DynamicsParams {
                 general(p.pitch_line_velocity_max, 6)
             ));
         }
-        let width = pair.pinion.spec.face_width.min(pair.wheel.spec.face_width);
-        let line_load = self.motor_torque / (pair.pinion.base_radius * width);
-        if line_load > p.line_load_max {
-            out.push(format!(
-                "motor_torque = {} N m loads the teeth with {} N/m of face width, above {} N/m (5 times what hardened \
-                 steel carries): is it in N mm? pass {}",
-                real(self.motor_torque),
-                general(line_load, 3),
-                general(p.line_load_max, 6),
-                general(self.motor_torque * 1e-3, 6)
-            ));
-        }
+        out.extend(implausible_torque("motor_torque", self.motor_torque, pair));
         if self.friction_coefficient > p.friction_coefficient_max {
             out.push(format!(
                 "friction_coefficient = {} is above {} (dry steel on steel; lubricated gear teeth run at 0.02-0.1): \

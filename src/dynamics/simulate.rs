@@ -92,6 +92,7 @@ pub fn build_model(
         speed: None,
         speed_ratio: g.pinion.spec.teeth as f64 / g.wheel.spec.teeth as f64,
         feed_forward_inertia: 0.0,
+        torque_fluctuation: Vec::new(),
     };
     let rho = model.speed_ratio;
     model.feed_forward_inertia = params.motor_inertia + ip + rho * rho * (ig + params.load_inertia);
@@ -166,7 +167,8 @@ fn period_averages(model: &GearModel) -> (f64, f64) {
 }
 
 fn clone_shallow(m: &GearModel) -> GearModel {
-    GearModel { healthy: m.healthy.clone(), crack: None, constant_mesh: false, contact: None, speed: None, ..*m }
+    let (crack, contact, speed, torque_fluctuation) = (None, None, None, Vec::new());
+    GearModel { healthy: m.healthy.clone(), crack, constant_mesh: false, contact, speed, torque_fluctuation, ..*m }
 }
 
 /// Static equilibrium at the mean stiffness without friction forces (docs/dynamics.md §10); the
@@ -189,6 +191,14 @@ pub fn static_state(model: &GearModel) -> State {
     z[3] = phi_g - model.load_torque / p.load_coupling_stiffness;
     z[5] = y_p;
     z[7] = y_g;
+    z
+}
+
+/// The default start: `static_state`, plus the rigid-body start of a torque fluctuation
+/// (docs/dynamics.md §17).
+pub fn start_state(model: &GearModel) -> State {
+    let mut z = static_state(model);
+    super::torque::add_rigid_start(&mut z, &model.torque_fluctuation, model.feed_forward_inertia, model.speed_ratio);
     z
 }
 

@@ -5,6 +5,7 @@
 use crate::dynamics::contact::{ContactInput, Harmonic};
 use crate::dynamics::params::DynamicsParams;
 use crate::dynamics::simulate::Tvms;
+use crate::dynamics::torque::{self, TorqueHarmonic};
 use crate::error::GearError;
 use crate::stiffness::crack::{CrackSpec, CrackedGear, MeasuredFrom, check_tooth};
 use crate::stiffness::geometry::{GearSpec, check_teeth};
@@ -227,6 +228,8 @@ pub struct PySystem {
     root_model: String,
     #[pyo3(attribute)]
     transmission_error: Vec<(f64, f64, f64)>,
+    #[pyo3(attribute)]
+    torque_fluctuation: Vec<(f64, f64, f64)>,
 }
 
 impl PySystem {
@@ -260,6 +263,17 @@ impl PySystem {
         };
         let tvms = Tvms::new(self.tvms.parse()?, self.root_model.parse()?, self.rectangular_pair_stiffness)?;
         Ok((p, tvms))
+    }
+
+    /// The motor torque's fluctuation, its ranges checked.
+    pub fn torque_fluctuation(&self) -> Result<Vec<TorqueHarmonic>, GearError> {
+        let list: Vec<TorqueHarmonic> = self
+            .torque_fluctuation
+            .iter()
+            .map(|&(amplitude, frequency, phase)| TorqueHarmonic { amplitude, frequency, phase })
+            .collect();
+        torque::check(&list)?;
+        Ok(list)
     }
 
     /// The per-pair contact input of this system on these gears.

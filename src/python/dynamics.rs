@@ -11,6 +11,7 @@ use crate::dynamics::curve::StiffnessCurve;
 use crate::dynamics::record::Outputs;
 use crate::dynamics::simulate::{self as kernel, Method, Sampling};
 use crate::dynamics::speed::SpeedProfile;
+use crate::dynamics::torque;
 use crate::stiffness::geometry::PairGeometry;
 use crate::error::GearError;
 use nalgebra::SVector;
@@ -163,6 +164,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
     };
     let contact = c.system.contact(&c.pinion, &c.wheel)?;
     let speed = c.speed.as_ref().map(PySpeed::profile).transpose()?;
+    let torque_fluctuation = c.system.torque_fluctuation()?;
     let s = &c.sampling;
     let case = Case {
         pinion: c.pinion.spec(),
@@ -177,6 +179,7 @@ fn case_of(c: &PyCase) -> Result<Case, GearError> {
         memory_limit: c.memory_limit,
         decimation,
         speed,
+        torque_fluctuation,
     };
     batch::check_memory(&case)?;
     case.sampling.end()?;
@@ -332,8 +335,11 @@ pub fn check_system(py: Python<'_>, system: PySystem, pinion: PyGear, wheel: PyG
         tvms.check_crack(crack.as_ref())?;
         let pair = PairGeometry::new(pinion.spec(), wheel.spec())?;
         let input = system.contact(&pinion, &wheel)?;
+        let fluctuation = system.torque_fluctuation()?;
         let mut warnings = params.implausible(&pair);
         warnings.extend(contact::implausible(&input.transmission_error, pair.pinion.spec.module));
+        let mesh_frequency = pair.pinion.spec.teeth as f64 * params.pinion_speed / (2.0 * std::f64::consts::PI);
+        warnings.extend(torque::implausible(&fluctuation, params.motor_torque, mesh_frequency));
         contact::resolve(&params, &pair, input)?;
         Ok(warnings)
     };

@@ -420,6 +420,14 @@ pub fn transmission_error_map<'py>(
     Ok(d)
 }
 
+/// The warning for a pinion torque (N m), given as `name`, that looks like one in N mm on this
+/// pair (its ranges are checked where it is used).
+#[pyfunction]
+pub fn check_torque(py: Python<'_>, pinion: PyGear, wheel: PyGear, name: &str, torque: f64) -> PyResult<Vec<String>> {
+    let pair = PairGeometry::new(pinion.spec(), wheel.spec()).map_err(|e| to_py(py, e))?;
+    Ok(transmission::implausible_torque(name, torque, &pair).into_iter().collect())
+}
+
 /// Checks a relief design torque (N m, finite and > 0).
 #[pyfunction]
 pub fn check_design_torque(py: Python<'_>, torque: f64) -> PyResult<()> {

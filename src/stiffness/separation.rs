@@ -90,19 +90,26 @@ impl Modification {
     }
 
     /// The ranges that need the pair: tip and root relief together cover at most the path of
-    /// contact g_alpha (they would overlap otherwise).
+    /// contact g_alpha (they would overlap otherwise). The message names the length that is
+    /// set, or both with their values.
     pub fn check_on(&self, gear: &str, path: f64) -> Result<()> {
         self.validate()?;
-        let total = self.tip_relief_length + self.root_relief_length;
+        let (tip, root) = (self.tip_relief_length, self.root_relief_length);
+        let total = tip + root;
         if total > path * (1.0 + 1e-12) {
-            return Err(GearError::parameter(
-                "tip_relief_length + root_relief_length",
-                total,
-                format!(
+            let (name, value) = match (tip > 0.0, root > 0.0) {
+                (true, false) => ("tip_relief_length", real(tip)),
+                (false, true) => ("root_relief_length", real(root)),
+                _ => ("tip_relief_length + root_relief_length", format!("{} + {} = {}", real(tip), real(root), real(total))),
+            };
+            return Err(GearError::Parameter {
+                name,
+                value,
+                expected: format!(
                     "at most the path of contact g_alpha = {} m of this pair ({gear}: relief lengths are measured along the line of action)",
                     real(path)
                 ),
-            ));
+            });
         }
         Ok(())
     }
@@ -493,7 +500,9 @@ mod tests {
         let bad = [
             (relief(-1e-6, 1e-3, ReliefShape::Linear), "tip_relief"),
             (relief(1e-6, 0.0, ReliefShape::Linear), "tip_relief_length"),
-            (relief(1e-6, 1.01 * path, ReliefShape::Linear), "tip_relief_length + root_relief_length"),
+            (relief(1e-6, 1.01 * path, ReliefShape::Linear), "tip_relief_length"),
+            (Modification { root_relief: 1e-6, root_relief_length: 1.01 * path, ..Modification::NONE }, "root_relief_length"),
+            (Modification { root_relief: 1e-6, root_relief_length: 0.5 * path, ..relief(1e-6, 0.6 * path, ReliefShape::Linear) }, "tip_relief_length + root_relief_length"),
             (relief(1e-6, f64::NAN, ReliefShape::Linear), "tip_relief_length"),
         ];
         for (m, name) in bad {
@@ -502,6 +511,11 @@ mod tests {
                 other => panic!("{other:?}"),
             }
         }
+        // the message gives the lengths and the path they must fit in
+        let both = Modification { root_relief: 1e-6, root_relief_length: 4e-3, ..relief(1e-6, 6e-3, ReliefShape::Linear) };
+        let e = Separation::new(&g, GearSurface::IDEAL, GearSurface { modification: both, errors: None }).unwrap_err().to_string();
+        assert!(e.starts_with("tip_relief_length + root_relief_length = 0.006 + 0.004 = 0.01 is out of range: at most the path of contact g_alpha = "), "{e}");
+        assert!(e.contains("(wheel: relief lengths"), "{e}");
         let short = ToothTable {
             profile_slope: vec![0.0; 24],
             profile_form: vec![0.0; 25],

@@ -7,9 +7,32 @@
 //! delta along the line of action solves sum_i k_i max(delta - e_i, 0) = F with F = T / r_b1
 //! (`separation::static_deflection`). Rigid kinematics: the backlash is not part of delta.
 
+use super::geometry::PairGeometry;
 use super::mesh::PairModel;
 use super::separation::{GearSurface, Modification, Separation, static_deflection};
-use crate::error::{GearError, Result, real};
+use crate::error::{GearError, Result, general, real};
+
+/// Tangential load per face width (N/m) above which a pinion torque is taken for a unit slip:
+/// hardened steel spur gears carry up to about 2000 N/mm (2e6 N/m); 1e7 N/m is 5 times that
+/// (a torque in N mm, for example). The dynamics' `motor_torque` check uses the same bound.
+pub const LINE_LOAD_MAX: f64 = 1e7;
+
+/// A warning when the pinion torque `torque` (N m), given as `name`, loads the teeth of `pair`
+/// with more than `LINE_LOAD_MAX` of face width: most likely a torque in N mm.
+pub fn implausible_torque(name: &str, torque: f64, pair: &PairGeometry) -> Option<String> {
+    let width = pair.pinion.spec.face_width.min(pair.wheel.spec.face_width);
+    let line_load = torque / (pair.pinion.base_radius * width);
+    (line_load > LINE_LOAD_MAX).then(|| {
+        format!(
+            "{name} = {} N m loads the teeth with {} N/m of face width, above {} N/m (5 times what hardened steel \
+             carries): is it in N mm? pass {}",
+            real(torque),
+            general(line_load, 3),
+            general(LINE_LOAD_MAX, 6),
+            general(torque * 1e-3, 6)
+        )
+    })
+}
 
 /// Largest points per mesh period, as `mesh_stiffness` allows.
 pub const MAX_POINTS_PER_MESH: usize = 100_000;
@@ -284,6 +307,12 @@ pub fn statistics_map(
     points_per_mesh: i64,
     periods: i64,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
+    // an empty map is a call that forgot its inputs, not a result
+    for (name, n, what) in [("torques", torques.len(), "at least one torque (N m)"), ("modifications", modifications.len(), "at least one modification (None for unmodified teeth)")] {
+        if n == 0 {
+            return Err(GearError::Parameter { name, value: "[]".into(), expected: what.into() });
+        }
+    }
     let forces = torques.iter().map(|&t| force_of(model, t)).collect::<Result<Vec<f64>>>()?;
     let grid = Grid::new(model, points_per_mesh, periods)?;
     let mut ptp = Vec::with_capacity(modifications.len() * forces.len());
@@ -448,6 +477,15 @@ mod tests {
     }
 
     #[test]
+    fn a_torque_in_n_mm_is_named_with_the_fix() {
+        let g = paper(None).geometry;
+        assert_eq!(implausible_torque("torque", 20.0, &g), None);
+        let w = implausible_torque("torque", 20e3, &g).unwrap();
+        assert!(w.starts_with("torque = 20000.0 N m loads the teeth with 4.26e+07 N/m of face width, above 1e+07 N/m"), "{w}");
+        assert!(w.ends_with("is it in N mm? pass 20"), "{w}");
+    }
+
+    #[test]
     fn no_stiffness_is_unloaded() {
         let mut share = [1.0, 1.0];
         assert_eq!(solve_position(&[0.0, 0.0], &[0.0, 1e-6], 100.0, &mut share), f64::INFINITY);
@@ -489,6 +527,12 @@ mod tests {
         assert_eq!(name(run(20.0, 1, 1)), "points_per_mesh");
         assert_eq!(name(run(20.0, -5, 1)), "points_per_mesh");
         assert_eq!(name(run(20.0, 200_000, 1)), "points_per_mesh");
+        let map = |t: &[f64], m: &[Modification]| statistics_map(&model, &GearSurface::IDEAL, &GearSurface::IDEAL, m, t, 100, 1);
+        assert_eq!(map(&[], &[Modification::NONE]).unwrap_err().to_string(), "torques = [] is out of range: at least one torque (N m)");
+        assert_eq!(
+            map(&[20.0], &[]).unwrap_err().to_string(),
+            "modifications = [] is out of range: at least one modification (None for unmodified teeth)"
+        );
         assert_eq!(name(run(20.0, 100_000, 150)), "points_per_mesh");
         assert_eq!(name(run(20.0, 200, 0)), "periods");
         assert!(check_design_torque(0.0).is_err() && check_design_torque(20.0).is_ok());

@@ -106,13 +106,15 @@ class Response:
         Dynamic transmission error along the line of action: the mesh deflection
         u = R_bp theta_p - R_bg theta_g - (y_p - y_g) (m).
     mesh_force, friction_force : ndarray
-        Normal mesh force N and total friction force on the pinion along x (N).
+        Normal mesh force N = K f(u) + C u' (N; see :attr:`mesh_force`: it can be negative)
+        and total friction force on the pinion along x (N).
     mesh_stiffness : ndarray
         K_t at the samples (N/m).
     system, crack, fs, method, rtol, atol
         The inputs (``system`` with the ``friction`` and ``backlash`` overrides applied).
     initial_state : ndarray, shape (16,)
-        The static-equilibrium start at t = 0.
+        The state at t = 0: the static-equilibrium start (docs/dynamics.md §10), with a
+        ``torque_fluctuation`` plus its rigid-body start (§17), or the ``initial_state`` given.
     load_torque, mean_mesh_stiffness, mesh_damping_coefficient : float
         Model inputs derived from ``system``: the load torque (N m), the healthy mean mesh
         stiffness K_mean (N/m) and c_m = 2 zeta sqrt(K_mean m_e) (N s/m).
@@ -180,7 +182,16 @@ class Response:
 
     @property
     def mesh_force(self) -> np.ndarray:
-        """Normal mesh force N (N)."""
+        """Normal mesh force N = K(t) f(u) + C(t) u' H (N), along +y on the pinion
+        (docs/dynamics.md §4).
+
+        Positive while the drive flanks carry the load, negative in back-flank contact
+        (u < -b; with ``backlash=0`` any u < 0). It is the force of a spring and a dashpot in
+        parallel, not clipped at 0: while the drive flanks open (u falls towards b), the
+        damping part C u' is negative and can outweigh the elastic part K (u - b), which
+        goes to 0, so the total force is tensile (negative) just before the teeth separate;
+        the damping is switched off once they are apart (``contact_gated_damping``).
+        """
         return self._array("mesh_force")
 
     @property

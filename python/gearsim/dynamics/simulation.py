@@ -93,8 +93,10 @@ def simulate(
     max_steps : int
         Step budget; exceeding it raises :class:`~gearsim.errors.SolverError`.
     initial_state : array of 16, optional
-        State at t = 0 (perturbation coordinates, SI units); default the frictionless static
-        equilibrium at the mean mesh stiffness.
+        State at t = 0 (perturbation coordinates, SI units), used as given; default the
+        frictionless static equilibrium at the mean mesh stiffness, with a
+        ``system.torque_fluctuation`` plus the rigid-body angle and rate that keep the drive
+        line on the nominal rotation on average (docs/dynamics.md §17).
     outputs : str or tuple of str, optional
         The signals to keep, names from :data:`gearsim.dynamics.SIGNALS` (``"y_p_acc"``,
         ``"mesh_force"``, ...); default None, every signal. The kernel then stores only
@@ -105,7 +107,8 @@ def simulate(
         A varying nominal pinion speed (it replaces ``system.pinion_speed``): the model is
         integrated about the nominal angle Theta(t), the mesh position follows it, the
         nominal acceleration enters the equations and the motor supplies the torque that
-        accelerates the drive line (docs/dynamics.md §16). ``fs`` must then be at least twice
+        accelerates the drive line (docs/dynamics.md §16), a ``system.torque_fluctuation`` on
+        top (§17). ``fs`` must then be at least twice
         the highest mesh frequency. None (default), or a constant profile at the system's
         speed, gives bit for bit the constant-speed record.
 

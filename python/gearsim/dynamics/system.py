@@ -21,6 +21,9 @@ __all__ = ["System"]
 #: Default of the mass and inertia fields: derived from the pair (see :mod:`.masses`).
 _DERIVED: Any = None
 _SOURCES = ("given", "paper", "derived")
+#: The fields that are sequences of triples, with the name and unit of each element.
+_TRIPLES = {"transmission_error": ("amplitude_m", "harmonic", "phase_rad"),
+            "torque_fluctuation": ("amplitude_Nm", "frequency_Hz", "phase_rad")}
 
 #: The string options of System, {field: valid names}, from the kernel's enums.
 _CHOICES = {name: v.OPTIONS[name] for name in
@@ -119,6 +122,14 @@ class System:
         the mesh frequency, phase phi in rad, with Theta the nominal pinion angle (pinion
         tooth 0 enters contact at Theta = 0, t = 0). It acts on every tooth pair as u - e, so
         the teeth can separate; at constant speed it is sum a sin(2 pi k f_mesh t + phi).
+    torque_fluctuation : sequence of (amplitude, frequency, phase), default ()
+        A fluctuating motor torque T_m(t) = motor_torque + sum A sin(2 pi f t + phi): amplitude
+        A >= 0 in N m, frequency f > 0 in Hz, phase phi in rad, t in s from the start of the
+        run (motor torque ripple, a firing engine). The load torque stays constant (the
+        ``"balanced"`` load does not follow the fluctuation). The default start adds the
+        rigid-body motion of the drive line that keeps it on the nominal rotation on average
+        (docs/dynamics.md §17); an ``initial_state`` given to :func:`gearsim.simulate` is used as
+        given.
 
     Attributes
     ----------
@@ -143,7 +154,10 @@ class System:
       what hardened steel carries: a torque in N mm).
 
     - ``friction_coefficient`` above 0.3 (dry steel on steel; lubricated teeth run at
-      0.02-0.1): the friction moments can make the response grow without bound.
+      0.02-0.1): the friction moments can make the response grow without bound;
+    - ``torque_fluctuation`` amplitudes adding up to more than ``motor_torque`` (the drive
+      torque reverses: a unit slip, or a reversing drive that makes the teeth separate), or a
+      frequency above 10 times the mesh frequency (a frequency in rad/s or rev/min?).
 
     The bounds live in the kernel (``src/dynamics/params.rs``, ``PLAUSIBLE``).
 
@@ -162,6 +176,9 @@ class System:
     (0.4932, 1.9729, 'derived')
     >>> own.replace(wheel_mass=2.0).mass_source
     'wheel_mass given; pinion_mass, pinion_inertia, wheel_inertia derived'
+    >>> ripple = s.replace(torque_fluctuation=[(2.0, 40.0, 0.0)])  # 2 N m at 40 Hz
+    >>> ripple.torque_fluctuation
+    ((2.0, 40.0, 0.0),)
     """
 
     pair: GearPair = field(default_factory=GearPair.paper)
@@ -194,6 +211,7 @@ class System:
     rectangular_pair_stiffness: float = 2.3e8
     root_model: Literal["block", "tian"] = "block"
     transmission_error: tuple[tuple[float, float, float], ...] = ()
+    torque_fluctuation: tuple[tuple[float, float, float], ...] = ()
     _mass_sources: tuple[str, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -209,9 +227,10 @@ class System:
             if f.name in _CHOICES:
                 v.string(f.name, getattr(self, f.name))
             elif f.name not in ("pair", "contact_gated_damping", "density", "mass_source", "_mass_sources",
-                                "transmission_error"):
+                                *_TRIPLES):
                 object.__setattr__(self, f.name, v.number(f.name, getattr(self, f.name)))
-        object.__setattr__(self, "transmission_error", _harmonics(self.transmission_error))
+        for name, labels in _TRIPLES.items():
+            object.__setattr__(self, name, _triples(name, getattr(self, name), labels))
         if not isinstance(self.contact_gated_damping, bool):
             raise ParameterTypeError(f"contact_gated_damping must be a bool, got {self.contact_gated_damping!r}")
         v.warn_validity(_core.check_system(self, self.pair.pinion, self.pair.wheel))
@@ -252,12 +271,20 @@ class System:
         """
         return cls(**_with_pinion_rpm(pinion_rpm, changes))
 
-    def replace(self, **changes: Any) -> System:
+    def replace(self, *, pinion_rpm: float | None = None, **changes: Any) -> System:
         """A copy with some fields changed (``dataclasses.replace``).
 
         Masses and inertias that were not given are derived again from the new pair and
         density (use this rather than ``dataclasses.replace``, which would pass them on as
         given).
+
+        Parameters
+        ----------
+        pinion_rpm : float, optional
+            The new pinion speed in rev/min, as for :meth:`paper`; or give ``pinion_speed``
+            in rad/s, not both.
+        **changes
+            Any field of :class:`System`.
 
         Examples
         --------
@@ -267,7 +294,10 @@ class System:
         >>> s = gearsim.System.paper().replace(pair=pair)
         >>> round(s.pinion_mass, 4), s.mass_source
         (0.4932, 'derived')
+        >>> s.replace(pinion_rpm=3000).mesh_frequency
+        1000.0
         """
+        changes = _with_pinion_rpm(pinion_rpm, changes)
         for name, source in self.mass_sources.items():
             if source != "given":
                 changes.setdefault(name, None)
@@ -301,7 +331,8 @@ class System:
             if f.init:
                 value = getattr(self, f.name)
                 out[f.name] = value.to_dict() if isinstance(value, GearPair) else value
-        out["transmission_error"] = [list(h) for h in self.transmission_error]
+        for name in _TRIPLES:
+            out[name] = [list(h) for h in getattr(self, name)]
         out["mass_sources"] = self.mass_sources
         return out
 
@@ -333,20 +364,24 @@ class System:
         return PairStiffnessCurve(tuple((lo, hi, np.asarray(c)) for lo, hi, c in pieces))
 
 
-def _harmonics(value: Any) -> tuple[tuple[float, float, float], ...]:
-    """``transmission_error`` as a tuple of (amplitude, harmonic, phase) floats."""
+def _triples(name: str, value: Any, labels: tuple[str, str, str]) -> tuple[tuple[float, float, float], ...]:
+    """A ``transmission_error`` or ``torque_fluctuation`` value as a tuple of float triples
+    (types only: the kernel checks the ranges)."""
+    what = f"({', '.join(labels)})"
     try:
+        if isinstance(value, (str, bytes)):
+            raise TypeError
         items = list(value)
     except TypeError:
-        raise ParameterTypeError("transmission_error must be a sequence of (amplitude_m, harmonic, phase_rad) "
-                                 f"triples, got {type(value).__name__}") from None
+        raise ParameterTypeError(f"{name} must be a sequence of {what} triples, got {type(value).__name__}") from None
     out = []
     for i, h in enumerate(items):
         try:
-            a, k, phi = h
-        except (TypeError, ValueError):
-            raise ParameterTypeError(f"transmission_error[{i}] must be an (amplitude_m, harmonic, phase_rad) triple, "
-                                     f"got {h!r}") from None
-        out.append((v.number(f"transmission_error[{i}] amplitude", a), v.number(f"transmission_error[{i}] harmonic", k),
-                    v.number(f"transmission_error[{i}] phase", phi)))
+            x = tuple(h)
+        except TypeError:
+            x = ()
+        if isinstance(h, (str, bytes)) or len(x) != 3:
+            raise ParameterTypeError(f"{name}[{i}] must be an {what} triple, got {h!r}") from None
+        a, b, c = (v.number(f"{name}[{i}] {label.rsplit('_', 1)[0]}", e) for label, e in zip(labels, x))
+        out.append((a, b, c))
     return tuple(out)

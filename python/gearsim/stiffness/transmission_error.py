@@ -274,6 +274,12 @@ def static_transmission_error(
         A torque below 0 or not finite, a grid out of range, a non-empty ``faults``, a relief
         longer than the path of contact.
 
+    Warns
+    -----
+    gearsim.errors.ValidityWarning
+        A torque that loads the teeth with more than 1e7 N/m of face width (5 times what
+        hardened steel carries): most likely a torque in N mm (20000 for 20 N m).
+
     Examples
     --------
     >>> import gearsim
@@ -292,6 +298,7 @@ def static_transmission_error(
     t = v.number("torque", torque)
     n = v.count("points_per_mesh", points_per_mesh)
     periods = _periods(pair, revolution)
+    v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
     out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack)
     return TransmissionError(torque=t, pair=pair, points_per_mesh=n, revolution=revolution, crack=crack,
                              root_model=root_model, **out)
@@ -400,6 +407,18 @@ def harris_map(
     -------
     HarrisMap
 
+    Raises
+    ------
+    gearsim.errors.ParameterError
+        No torque or no modification (an empty map), a torque below 0 or not finite, a grid
+        out of range, a relief longer than the path of contact.
+
+    Warns
+    -----
+    gearsim.errors.ValidityWarning
+        The largest torque loads the teeth with more than 1e7 N/m of face width (a torque in
+        N mm?), as for :func:`static_transmission_error`.
+
     Examples
     --------
     >>> import gearsim
@@ -424,6 +443,8 @@ def harris_map(
     mods = tuple(_modification(f"modifications[{i}]", m) for i, m in enumerate(modifications))
     n = v.count("points_per_mesh", points_per_mesh)
     periods = _periods(pair, revolution)
+    if t.size and np.all(np.isfinite(t)):
+        v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "max(torques)", float(t.max())))
     out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model)
     return HarrisMap(torque=t, modifications=mods, pair=pair, points_per_mesh=n, revolution=revolution,
                      root_model=root_model, **out)
@@ -486,6 +507,7 @@ def design_tip_relief(
         raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(pair).__name__}")
     t = v.number("torque", torque)
     _core.check_design_torque(t)
+    v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
     v.option("shape", shape)
     n = v.count("points_per_mesh", points_per_mesh)
     periods = pair.pinion.teeth if (pair.pinion.errors is not None or pair.wheel.errors is not None) else 1
