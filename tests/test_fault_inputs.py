@@ -71,3 +71,67 @@ def test_split_faults_takes_one_crack_and_checks_the_rest():
         split_faults(gearsim.BrokenTooth(1), None, PAIR)
     with pytest.raises(ParameterError, match="tooth = 40"):
         split_faults([gearsim.BrokenTooth(40, gear="wheel")], None, PAIR)
+
+
+# ---- the functions that take faults ---------------------------------------------------------
+
+def _mesh(faults, **kw):
+    return gearsim.mesh_stiffness(PAIR, faults=faults, points_per_mesh=kw.pop("points_per_mesh", 20), **kw)
+
+
+def _lste(faults, **kw):
+    return gearsim.static_transmission_error(PAIR, 20.0, faults=faults, points_per_mesh=kw.pop("points_per_mesh", 20), **kw)
+
+
+def _harris(faults, **kw):
+    return gearsim.harris_map(PAIR, [20.0], [None], faults=faults, points_per_mesh=20, **kw)
+
+
+@pytest.mark.parametrize("run", [_mesh, _lste, _harris])
+@pytest.mark.parametrize("faults, error, pattern", [
+    # a spall off the flank, past the end of the path of contact, wider than the face
+    ([gearsim.Spall(20e-3, 1e-3, 1e-2, 1e-5)], ParameterError, r"^Spall position = 0\.02 is out of range: on the path"),
+    ([gearsim.Spall(1e-3, 1e-3, 1e-2, 1e-5, gear="wheel")], ParameterError, r"^Spall position = 0\.001 is out"),
+    ([gearsim.Spall(13e-3, 1e-3, 1e-2, 1e-5)], ParameterError, r"^Spall length = 0\.001 is out of range: 0 < length <= 0\.000"),
+    ([gearsim.Spall(8e-3, 1e-3, 0.021, 1e-5)], ParameterError, r"^Spall width = 0\.021 .*<= 0\.02 m"),
+    # teeth the gears do not have
+    ([gearsim.BrokenTooth(25)], ParameterError, r"^tooth = 25 is out of range: .*< 25 \(the pinion's teeth\)"),
+    ([gearsim.ChippedTooth(5e-4, tooth=30, gear="wheel")], ParameterError, r"^tooth = 30 .*< 30 \(the wheel's teeth\)"),
+    ([gearsim.Crack(1e-3, tooth=26)], ParameterError, r"tooth = 26"),
+    # a chip below the start of the active profile
+    ([gearsim.ChippedTooth(3.3e-3)], ParameterError, r"^ChippedTooth height = 0\.0033 .*< 0\.00322.*BrokenTooth"),
+    ([gearsim.ChippedTooth(3.5e-3, gear="wheel")], ParameterError, r"^ChippedTooth height = 0\.0035 .*BrokenTooth"),
+    # wrong types
+    ("spall", ParameterTypeError, r"^faults must be a list or tuple of gearsim faults .*got str"),
+    (gearsim.BrokenTooth(1), ParameterTypeError, r"^faults must be a list or tuple .*got BrokenTooth"),
+    ({"fault": "BrokenTooth"}, ParameterTypeError, r"^faults must be a list or tuple .*got dict"),
+    ([gearsim.BrokenTooth(1), 3], ParameterTypeError, r"^faults\[1\] must be a gearsim\.Crack, Spall, .*got int"),
+    ([gearsim.BrokenTooth(1).to_dict()], ParameterTypeError, r"^faults\[0\] must be .*got dict"),
+    ([gearsim.Crack(1e-3), gearsim.Crack(1e-3, tooth=4)], ParameterError, r"^faults hold 2 cracks"),
+])
+def test_bad_faults_are_refused_by_every_function(run, faults, error, pattern):
+    with pytest.raises(error, match=pattern):
+        run(faults)
+
+
+@pytest.mark.parametrize("run", [_mesh, _lste])
+def test_a_crack_in_faults_and_as_crack_is_two_cracks(run):
+    with pytest.raises(ParameterError, match="2 cracks"):
+        run([gearsim.Crack(1e-3)], crack=gearsim.Crack(1e-3, tooth=2))
+    with pytest.raises(ParameterTypeError, match="crack must be a gearsim.Crack"):
+        run([], crack=gearsim.BrokenTooth(2))
+
+
+@pytest.mark.parametrize("run", [_mesh, _lste])
+def test_the_faults_period_bounds_the_grid(run):
+    # faults on both gears: the hunting period, 150 mesh periods, and 10 million points at most
+    both = [gearsim.BrokenTooth(0), gearsim.BrokenTooth(0, gear="wheel")]
+    with pytest.raises(ParameterError, match=r"^points_per_mesh = 100000 is out of range: at most 66666 over 150 mesh"):
+        run(both, points_per_mesh=100_000)
+
+
+def test_a_faulty_record_with_nothing_touching_warns_and_a_deep_spall_warns():
+    with pytest.warns(ValidityWarning, match=r"undefined at 7 of 500 positions"):
+        _lste([gearsim.BrokenTooth(3)])
+    with pytest.warns(ValidityWarning, match=r"Spall depth = 0\.05 m"):
+        _mesh([gearsim.Spall(8e-3, 1e-3, 1e-2, 0.05)])

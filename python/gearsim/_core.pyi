@@ -281,6 +281,7 @@ def mesh_stiffness(
     points_per_mesh: int,
     root_model: str,
     crack: _CrackLike | None = None,
+    faults: Sequence[_FaultLike] = ...,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def crack_geometry(pinion: _GearLike, wheel: _GearLike, root_model: str, crack: _CrackLike) -> dict[str, float]: ...
 def iso6336(pinion: _GearLike, wheel: _GearLike) -> dict[str, float]: ...
@@ -374,7 +375,8 @@ def static_transmission_error(
     periods: int,
     root_model: str,
     crack: _CrackLike | None = None,
-) -> dict[str, Any]: ...  # arrays per position and (positions, slots), and force: float
+    faults: Sequence[_FaultLike] = ...,
+) -> dict[str, Any]: ...  # arrays per position and (positions, slots), force: float, warnings: list[str]
 def transmission_error_map(
     pinion: _GearLike,
     wheel: _GearLike,
@@ -384,5 +386,6 @@ def transmission_error_map(
     periods: int,
     root_model: str,
     crack: _CrackLike | None = None,
+    faults: Sequence[_FaultLike] = ...,
 ) -> dict[str, npt.NDArray[np.float64]]: ...  # peak_to_peak, mean: (modifications, torques)
 def check_design_torque(torque: float) -> None: ...

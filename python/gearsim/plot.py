@@ -161,7 +161,7 @@ def plot_transmission_error(
     **line_kwargs: Any,
 ) -> matplotlib.axes.Axes:
     """Loaded static transmission error (um) against pinion angle, or mesh periods with
-    ``x="mesh_periods"``; unloaded positions (infinite TE) are left as gaps.
+    ``x="mesh_periods"``; unloaded positions (no pair in contact, TE NaN) are left as gaps.
 
     Examples
     --------

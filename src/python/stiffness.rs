@@ -4,7 +4,7 @@
 //! (Python checks only the types; valid but implausible values come back as warnings that
 //! Python emits as `ValidityWarning`s at the caller's line); the kernels check again when they
 //! run, and their errors map onto `gearsim.errors`.
-use super::args::{PyCrack, PyFault, PyGear, PyModification};
+use super::args::{PyCrack, PyFault, PyGear, PyModification, fault_specs};
 use super::errors::to_py;
 use super::runtime::{internal, rows};
 use crate::error::GearError;
@@ -23,9 +23,10 @@ fn root_model(name: &str) -> Result<RootModel, GearError> {
     name.parse()
 }
 
-fn build(pinion: &PyGear, wheel: &PyGear, root: &str, crack: Option<&PyCrack>) -> Result<PairModel, GearError> {
+fn build(pinion: &PyGear, wheel: &PyGear, root: &str, crack: Option<&PyCrack>, faults: &[PyFault]) -> Result<PairModel, GearError> {
     let crack = crack.map(PyCrack::spec).transpose()?;
-    PairModel::new(pinion.spec(), wheel.spec(), root_model(root)?, crack)
+    let faults = fault_specs(faults)?;
+    PairModel::new(pinion.spec(), wheel.spec(), root_model(root)?, crack)?.with_faults(&faults)
 }
 
 fn gear_dict<'py>(py: Python<'py>, g: &GearGeometry) -> PyResult<Bound<'py, PyDict>> {
@@ -88,7 +89,7 @@ pub fn pair_stiffness<'py>(
     let s = positions.as_array().to_vec();
     let cracked = crack.is_some();
     let c = py
-        .detach(|| build(&pinion, &wheel, root_model, crack.as_ref())?.components(&s, cracked))
+        .detach(|| build(&pinion, &wheel, root_model, crack.as_ref(), &[])?.components(&s, cracked))
         .map_err(|e| to_py(py, e))?;
     let d = PyDict::new(py);
     for (name, v) in [
@@ -108,9 +109,10 @@ pub fn pair_stiffness<'py>(
     Ok(d)
 }
 
-/// Mesh stiffness over one mesh period (healthy) or one revolution of the cracked gear.
+/// Mesh stiffness over one mesh period (healthy), one revolution of the cracked gear, or the
+/// period of the faults (docs/faults.md §5).
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, points_per_mesh, root_model, crack=None))]
+#[pyo3(signature = (pinion, wheel, points_per_mesh, root_model, crack=None, faults=Vec::new()))]
 pub fn mesh_stiffness<'py>(
     py: Python<'py>,
     pinion: PyGear,
@@ -118,9 +120,10 @@ pub fn mesh_stiffness<'py>(
     points_per_mesh: usize,
     root_model: &str,
     crack: Option<PyCrack>,
+    faults: Vec<PyFault>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = py
-        .detach(|| mesh::mesh_stiffness(&build(&pinion, &wheel, root_model, crack.as_ref())?, points_per_mesh))
+        .detach(|| mesh::mesh_stiffness(&build(&pinion, &wheel, root_model, crack.as_ref(), &faults)?, points_per_mesh))
         .map_err(|e| to_py(py, e))?;
     let shape = (m.slots, m.angle.len());
     let d = PyDict::new(py);
@@ -143,7 +146,7 @@ pub fn crack_geometry<'py>(
     root_model: &str,
     crack: PyCrack,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let model = build(&pinion, &wheel, root_model, Some(&crack)).map_err(|e| to_py(py, e))?;
+    let model = build(&pinion, &wheel, root_model, Some(&crack), &[]).map_err(|e| to_py(py, e))?;
     let c = model
         .crack()
         .copied()
@@ -369,10 +372,10 @@ use crate::stiffness::separation::Modification;
 use crate::stiffness::transmission;
 
 /// LSTE of the pair under a pinion torque (N m): `points_per_mesh` positions per mesh period
-/// over `periods` mesh periods from pinion angle 0; arrays per position, and per position and
-/// pair slot (points, slots).
+/// over `periods` mesh periods from pinion angle 0 (with faults, at least their period);
+/// arrays per position, and per position and pair slot (points, slots), and the warnings.
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, torque, points_per_mesh, periods, root_model, crack=None))]
+#[pyo3(signature = (pinion, wheel, torque, points_per_mesh, periods, root_model, crack=None, faults=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn static_transmission_error<'py>(
     py: Python<'py>,
@@ -383,15 +386,17 @@ pub fn static_transmission_error<'py>(
     periods: i64,
     root_model: &str,
     crack: Option<PyCrack>,
+    faults: Vec<PyFault>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let te = py
         .detach(|| {
-            let model = build(&pinion, &wheel, root_model, crack.as_ref())?;
+            let model = build(&pinion, &wheel, root_model, crack.as_ref(), &faults)?;
             transmission::static_transmission_error(&model, pinion.surface()?, wheel.surface()?, torque, points_per_mesh, periods)
         })
         .map_err(|e| to_py(py, e))?;
     let shape = (te.angle.len(), te.slots);
     let d = PyDict::new(py);
+    d.set_item("warnings", te.unloaded_warning().into_iter().collect::<Vec<String>>())?;
     d.set_item("angle", te.angle.into_pyarray(py))?;
     d.set_item("te", te.te.into_pyarray(py))?;
     d.set_item("load_share", rows(shape, te.load_share)?.into_pyarray(py))?;
@@ -406,7 +411,7 @@ pub fn static_transmission_error<'py>(
 /// Peak-to-peak and mean LSTE (m) as (modifications, torques) arrays, each modification (None:
 /// unmodified) applied to both gears in place of their own, their deviations kept.
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, torques, modifications, points_per_mesh, periods, root_model, crack=None))]
+#[pyo3(signature = (pinion, wheel, torques, modifications, points_per_mesh, periods, root_model, crack=None, faults=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn transmission_error_map<'py>(
     py: Python<'py>,
@@ -418,6 +423,7 @@ pub fn transmission_error_map<'py>(
     periods: i64,
     root_model: &str,
     crack: Option<PyCrack>,
+    faults: Vec<PyFault>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mods = modifications
         .iter()
@@ -426,7 +432,7 @@ pub fn transmission_error_map<'py>(
         .map_err(|e| to_py(py, e))?;
     let (ptp, mean) = py
         .detach(|| {
-            let model = build(&pinion, &wheel, root_model, crack.as_ref())?;
+            let model = build(&pinion, &wheel, root_model, crack.as_ref(), &faults)?;
             let (p, w) = (pinion.surface()?, wheel.surface()?);
             transmission::statistics_map(&model, &p, &w, &mods, &torques, points_per_mesh, periods)
         })

@@ -1,5 +1,6 @@
 //! Pair stiffness (nine springs in series) and the time-varying mesh stiffness over a mesh
-//! period or over one revolution of a cracked gear (docs/geometry.md §3-4, docs/stiffness.md §6).
+//! period, one revolution of a cracked gear, or the period of tooth faults (docs/geometry.md
+//! §3-4, docs/stiffness.md §6, docs/faults.md §5).
 //!
 //! Angle convention: pinion angle theta1 = 0 when tooth 0 of the pinion and tooth 0 of the
 //! wheel enter contact at the start of active contact. Teeth are numbered in the order in
@@ -7,9 +8,11 @@
 //! tooth n mod Z1 and wheel tooth n mod Z2.
 
 use super::crack::{CrackGeometry, CrackSpec, CrackedGear, check_tooth};
+use super::faults::{FaultSet, FaultSpec, Slices, gcd};
 use super::fillet::FilletFoundation;
 use super::geometry::{GearSpec, PairGeometry};
 use super::tooth::{RootModel, ToothModel};
+use super::transmission::check_points;
 use crate::error::{GearError, Result};
 
 /// The nine springs of one pair along a set of contact positions (N/m).
@@ -42,6 +45,8 @@ pub struct PairModel {
     fillet_pinion: FilletFoundation,
     fillet_wheel: FilletFoundation,
     cracked: Option<CrackedTooth>,
+    /// Spalls, chipped and broken teeth (docs/faults.md); None for none.
+    faults: Option<FaultSet>,
     /// Hertzian contact stiffness (N/m), constant along the path.
     pub kh: f64,
 }
@@ -82,9 +87,37 @@ impl PairModel {
             fillet_pinion: FilletFoundation::new(p, width),
             fillet_wheel: FilletFoundation::new(w, width),
             cracked,
+            faults: None,
             kh,
             geometry,
         })
+    }
+
+    /// The model with the tooth faults `list` (docs/faults.md), each checked against the pair;
+    /// an empty list leaves the teeth as they are.
+    pub fn with_faults(mut self, list: &[FaultSpec]) -> Result<Self> {
+        let width = self.geometry.pinion.spec.face_width.min(self.geometry.wheel.spec.face_width);
+        self.faults = FaultSet::new(&self.geometry, width, list)?;
+        Ok(self)
+    }
+
+    /// The resolved faults, if any.
+    pub fn faults(&self) -> Option<&FaultSet> {
+        self.faults.as_ref()
+    }
+
+    /// How the pair that entered contact at mesh count n carries load at contact position s
+    /// (m from N1): its fault slices, or the whole face width at its own separation.
+    pub fn slices(&self, n: i64, s: f64) -> Slices {
+        match &self.faults {
+            Some(f) => {
+                let g = &self.geometry;
+                let tp = n.rem_euclid(g.pinion.spec.teeth as i64) as usize;
+                let tw = n.rem_euclid(g.wheel.spec.teeth as i64) as usize;
+                if f.involves(tp, tw) { f.slices(tp, tw, s) } else { Slices::HEALTHY }
+            }
+            None => Slices::HEALTHY,
+        }
     }
 
     /// The resolved crack, if any.
@@ -175,14 +208,19 @@ impl PairModel {
     }
 
     /// Mesh periods in the returned record: 1 when healthy, the cracked gear's tooth count
-    /// (one revolution of that gear) otherwise.
+    /// (one revolution of that gear) with a crack, and with other faults the least common
+    /// multiple of that and the faults' period (`FaultSet::periods`).
     pub fn periods(&self) -> usize {
-        match &self.cracked {
+        let crack = match &self.cracked {
             None => 1,
             Some(c) => match c.gear {
                 CrackedGear::Pinion => self.geometry.pinion.spec.teeth as usize,
                 CrackedGear::Wheel => self.geometry.wheel.spec.teeth as usize,
             },
+        };
+        match &self.faults {
+            None => crack,
+            Some(f) => crack / gcd(crack, f.periods()) * f.periods(),
         }
     }
 }
@@ -195,22 +233,29 @@ pub struct MeshStiffness {
     /// Sum over the pairs in contact (N/m).
     pub total: Vec<f64>,
     /// Row-major (slots, points): slot j holds the pair that entered contact j mesh periods
-    /// before the newest one; 0 when that pair is out of contact.
+    /// before the newest one; 0 when that pair is out of contact. With faults, the no-load
+    /// contact stiffness: the intact part of the face width times k (docs/faults.md §5).
     pub per_pair: Vec<f64>,
-    /// Contact position of each slot's pair (m from N1); NaN-free: 0 where out of contact.
+    /// Contact position of each slot's pair (m from N1); NaN-free: 0 where out of the mesh.
     pub contact_position: Vec<f64>,
+    /// Whether the slot's pair touches at no load: false out of the mesh, and for a faulty
+    /// pair where none of its face width touches (outside a chip's window, a broken tooth).
     pub in_contact: Vec<bool>,
-    /// Pinion and wheel tooth of each slot's pair (-1 when out of contact).
+    /// Pinion and wheel tooth of each slot's pair (-1 when out of the mesh).
     pub pinion_tooth: Vec<i64>,
     pub wheel_tooth: Vec<i64>,
     pub slots: usize,
 }
 
-/// Mesh stiffness with `points_per_mesh` points per mesh period, over one mesh period when
-/// healthy or one revolution of the cracked gear.
+/// Mesh stiffness with `points_per_mesh` points per mesh period, over `PairModel::periods`
+/// mesh periods: one when healthy, one revolution of the cracked gear, the faults' period.
 pub fn mesh_stiffness(model: &PairModel, points_per_mesh: usize) -> Result<MeshStiffness> {
     if points_per_mesh < 2 {
         return Err(GearError::count("points_per_mesh", points_per_mesh, "an integer >= 2"));
+    }
+    if model.faults.is_some() {
+        // the hunting period of faults on both gears can be long: bound the record as the LSTE does
+        check_points(points_per_mesh as i64, model.periods() as i64)?;
     }
     let g = &model.geometry;
     let npm = points_per_mesh;
@@ -247,12 +292,14 @@ pub fn mesh_stiffness(model: &PairModel, points_per_mesh: usize) -> Result<MeshS
                 Some(c) if model.holds_crack(count) => c,
                 _ => &healthy,
             };
-            let k = curve[local];
+            // a pit stands open at no load: only the intact part of the face width touches
+            let intact = model.slices(count, positions[local]).intact;
+            let k = curve[local] * intact;
             let at = j * n + i;
             out.total[i] += k;
             out.per_pair[at] = k;
             out.contact_position[at] = positions[local];
-            out.in_contact[at] = true;
+            out.in_contact[at] = intact > 0.0;
             out.pinion_tooth[at] = count.rem_euclid(z1);
             out.wheel_tooth[at] = count.rem_euclid(z2);
         }
@@ -311,6 +358,53 @@ mod tests {
             } else {
                 assert_eq!(cracked.total[i], h);
             }
+        }
+    }
+
+    #[test]
+    fn faults_change_only_their_pairs_and_a_broken_tooth_is_exactly_zero() {
+        use crate::stiffness::faults::{FaultKind, FaultSpec};
+        let healthy = mesh_stiffness(&paper(RootModel::Block, None), 200).unwrap();
+        let with = |f: FaultSpec| mesh_stiffness(&paper(RootModel::Block, None).with_faults(&[f]).unwrap(), 200).unwrap();
+        let broken = with(FaultSpec { gear: CrackedGear::Wheel, tooth: 4, kind: FaultKind::Broken });
+        let pit = FaultKind::Spall { position: 7.5e-3, length: 1e-3, width: 5e-3, depth: 1e-4 };
+        let spall = with(FaultSpec { gear: CrackedGear::Pinion, tooth: 2, kind: pit });
+        assert_eq!((broken.angle.len(), spall.angle.len()), (30 * 200, 25 * 200));
+        // every pair as healthy but those of the faulty tooth, scaled by `intact` there
+        let check = |m: &MeshStiffness, faulty: &dyn Fn(usize) -> bool, intact: f64| {
+            let n = m.angle.len();
+            for i in 0..n {
+                for j in 0..m.slots {
+                    let (at, k) = (j * n + i, healthy.per_pair[j * 200 + i % 200]);
+                    let want = if faulty(at) { k * intact } else { k };
+                    assert_eq!(m.per_pair[at], want, "{i} {j}");
+                    assert_eq!(m.in_contact[at], want > 0.0);
+                }
+            }
+        };
+        check(&broken, &|at| broken.wheel_tooth[at] == 4, 0.0);
+        check(&spall, &|at| spall.pinion_tooth[at] == 2 && (7.5e-3..=8.5e-3).contains(&spall.contact_position[at]), 0.75);
+        // alone over (2 - eps) p_b of its contact: 73.5 of 200 points, exactly 0 there
+        let zero = broken.total.iter().filter(|&&k| k == 0.0).count();
+        assert!(zero == 73 || zero == 74, "{zero}");
+        let g = paper(RootModel::Block, None).geometry;
+        assert!((zero as f64 / 200.0 - (2.0 - g.contact_ratio)).abs() <= 1.0 / 200.0);
+    }
+
+    #[test]
+    fn faults_set_the_record_period() {
+        use crate::stiffness::faults::{FaultKind, FaultSpec};
+        let crack = CrackSpec { gear: CrackedGear::Pinion, tooth: 3, angle: 45f64.to_radians(), size: CrackSize::Depth(1e-3) };
+        let on = |gear, crack| {
+            paper(RootModel::Block, crack).with_faults(&[FaultSpec { gear, tooth: 1, kind: FaultKind::Chip { height: 5e-4 } }]).unwrap()
+        };
+        assert_eq!(on(CrackedGear::Pinion, None).periods(), 25);
+        assert_eq!(on(CrackedGear::Pinion, Some(crack)).periods(), 25);
+        assert_eq!(on(CrackedGear::Wheel, Some(crack)).periods(), 150);
+        assert_eq!(paper(RootModel::Block, Some(crack)).with_faults(&[]).unwrap().periods(), 25);
+        match mesh_stiffness(&on(CrackedGear::Wheel, None), 400_000) {
+            Err(GearError::Parameter { name, .. }) => assert_eq!(name, "points_per_mesh"),
+            other => panic!("{other:?}"),
         }
     }
 

@@ -6,7 +6,10 @@
 //! single-pair stiffness k_i and its no-load separation e_i, and the quasi-static deflection
 //! delta along the line of action solves sum_i k_i max(delta - e_i, 0) = F with F = T / r_b1
 //! (`separation::static_deflection`). Rigid kinematics: the backlash is not part of delta.
+//! A pair with a spall is two springs of that sum, its intact strip at e_i and its pit strip
+//! at e_i plus the pit depth (docs/faults.md §6).
 
+use super::faults::{Slices, gcd};
 use super::mesh::PairModel;
 use super::separation::{GearSurface, Modification, Separation, static_deflection};
 use crate::error::{GearError, Result, real};
@@ -60,7 +63,8 @@ pub struct TransmissionError {
     /// Pinion angle (rad), uniform from 0 (pinion tooth 0 and wheel tooth 0 entering), endpoint
     /// excluded.
     pub angle: Vec<f64>,
-    /// Deflection along the line of action (m); infinite where no pair has stiffness.
+    /// Deflection along the line of action (m); NaN where no pair can carry load (`unloaded`):
+    /// a fault left no tooth in contact, and no static deflection carries F there.
     pub te: Vec<f64>,
     /// Row-major (points, slots): the share of F that each slot's pair carries (0 out of
     /// contact or open). Slot j holds the pair that entered j mesh periods before the newest.
@@ -90,6 +94,20 @@ pub fn finite_stats(values: &[f64]) -> (f64, f64, f64) {
 }
 
 impl TransmissionError {
+    /// The warning for positions where no pair can carry load, if any.
+    pub fn unloaded_warning(&self) -> Option<String> {
+        let count = self.unloaded.iter().filter(|&&u| u).count();
+        let first = self.unloaded.iter().position(|&u| u)?;
+        Some(format!(
+            "the transmission error is undefined at {count} of {} positions (the first at pinion angle {:.4} rad): no \
+             tooth pair is in contact there (a broken tooth, or a chip deeper than the overlap of contact), so no \
+             static deflection carries the load; te is NaN and unloaded is True there, and peak_to_peak, mean, min \
+             and max skip them (docs/faults.md §6)",
+            self.te.len(),
+            self.angle[first]
+        ))
+    }
+
     /// max - min over the loaded positions (m).
     pub fn peak_to_peak(&self) -> f64 {
         let (lo, hi, _) = finite_stats(&self.te);
@@ -127,6 +145,26 @@ fn solve_position(k: &[f64], e: &[f64], force: f64, share: &mut [f64]) -> f64 {
     delta
 }
 
+/// Deflection and shares at one position where pairs carry fault slices (docs/faults.md §6):
+/// each slice is a spring of its own, the intact part at the pair's separation, the pit at
+/// that plus its depth, and a pair carries the sum of its slices' loads. `springs` is scratch
+/// (stiffness, separation, share) of twice the pairs' length.
+fn solve_slices(k: &[f64], e: &[f64], slices: &[Slices], force: f64, share: &mut [f64], springs: &mut [Vec<f64>; 3]) -> f64 {
+    let [ks, es, loads] = springs;
+    ks.clear();
+    es.clear();
+    for j in 0..k.len() {
+        ks.extend([slices[j].intact * k[j], slices[j].pit * k[j]]);
+        es.extend([e[j], e[j] + slices[j].depth]);
+    }
+    loads.resize(ks.len(), 0.0);
+    let delta = solve_position(ks, es, force, loads);
+    for j in 0..k.len() {
+        share[j] = loads[2 * j] + loads[2 * j + 1];
+    }
+    delta
+}
+
 /// The positions of a record and each pair's stiffness there, evaluated once so that many
 /// loads and modifications can be solved on them (the relief design, the Harris map).
 pub struct Grid<'a> {
@@ -146,8 +184,17 @@ pub struct Grid<'a> {
 }
 
 impl<'a> Grid<'a> {
-    /// `points_per_mesh` positions per mesh period over `periods` mesh periods from angle 0.
+    /// `points_per_mesh` positions per mesh period over `periods` mesh periods from angle 0,
+    /// or, with faults, over the least common multiple of that and the model's period, so
+    /// that every faulty tooth meets the mesh in the record.
     pub fn new(model: &'a PairModel, points_per_mesh: i64, periods: i64) -> Result<Grid<'a>> {
+        let periods = match model.faults() {
+            Some(_) if periods >= 1 => {
+                let (a, b) = (periods as usize, model.periods());
+                i64::try_from(a / gcd(a, b) * b).unwrap_or(i64::MAX)
+            }
+            _ => periods,
+        };
         let (npm, periods) = check_points(points_per_mesh, periods)?;
         let g = &model.geometry;
         let step = g.pinion.angular_pitch() / npm as f64;
@@ -178,13 +225,14 @@ impl<'a> Grid<'a> {
         self.len() == 0
     }
 
-    /// Calls `visit(i, k, e)` for each position i with the stiffness and separation of the
-    /// pairs in contact, slot by slot (slot j at k[j], e[j]).
-    fn for_each(&self, sep: Option<&Separation>, mut visit: impl FnMut(usize, &[f64], &[f64])) {
+    /// Calls `visit(i, k, e, slices)` for each position i with the stiffness, separation and
+    /// fault slices of the pairs in contact, slot by slot (slot j at k[j], e[j], slices[j]).
+    fn for_each(&self, sep: Option<&Separation>, mut visit: impl FnMut(usize, &[f64], &[f64], &[Slices])) {
         let (z1, z2) = self.teeth;
         let rho = z1 as f64 / z2 as f64;
         let mut k = vec![0.0; self.slots];
         let mut e = vec![0.0; self.slots];
+        let mut slices = vec![Slices::HEALTHY; self.slots];
         for i in 0..self.len() {
             let base = (i / self.npm) as i64;
             let theta = i as f64 * self.step;
@@ -207,9 +255,10 @@ impl<'a> Grid<'a> {
                     }
                     None => 0.0,
                 };
+                slices[j] = self.model.slices(count, self.positions[local]);
                 m = j + 1;
             }
-            visit(i, &k[..m], &e[..m]);
+            visit(i, &k[..m], &e[..m], &slices[..m]);
         }
     }
 
@@ -228,10 +277,17 @@ impl<'a> Grid<'a> {
             slots,
             force,
         };
-        self.for_each(sep, |i, k, e| {
+        let mut springs = [Vec::new(), Vec::new(), Vec::new()];
+        self.for_each(sep, |i, k, e, sl| {
             let row = i * slots;
-            out.te[i] = solve_position(k, e, force, &mut out.load_share[row..row + k.len()]);
-            out.unloaded[i] = !out.te[i].is_finite();
+            let share = &mut out.load_share[row..row + k.len()];
+            let delta = match self.model.faults() {
+                None => solve_position(k, e, force, share),
+                Some(_) => solve_slices(k, e, sl, force, share, &mut springs),
+            };
+            // no static deflection carries F where nothing touches: undefined, not infinite
+            out.unloaded[i] = !delta.is_finite();
+            out.te[i] = if out.unloaded[i] { f64::NAN } else { delta };
             for j in 0..k.len() {
                 let count = (i / self.npm) as i64 - j as i64;
                 out.contact_position[row + j] = self.positions[i % self.npm + j * self.npm];
@@ -245,8 +301,13 @@ impl<'a> Grid<'a> {
     /// (peak-to-peak, mean) of the LSTE over the loaded positions, without the record.
     pub fn statistics(&self, sep: Option<&Separation>, force: f64) -> (f64, f64) {
         let (mut lo, mut hi, mut sum, mut count) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0usize);
-        self.for_each(sep, |_, k, e| {
-            let d = static_deflection(k, e, force);
+        let mut springs = [Vec::new(), Vec::new(), Vec::new()];
+        let mut share = vec![0.0; self.slots];
+        self.for_each(sep, |_, k, e, sl| {
+            let d = match self.model.faults() {
+                None => static_deflection(k, e, force),
+                Some(_) => solve_slices(k, e, sl, force, &mut share[..k.len()], &mut springs),
+            };
             if d.is_finite() {
                 lo = lo.min(d);
                 hi = hi.max(d);
@@ -461,6 +522,27 @@ mod tests {
         let (lo, hi, mean) = finite_stats(&[1.0, f64::INFINITY, 3.0]);
         assert_eq!((lo, hi, mean), (1.0, 3.0, 2.0));
         assert!(finite_stats(&[f64::INFINITY]).0.is_nan());
+    }
+
+    #[test]
+    fn slices_are_extra_springs_and_nothing_touching_is_nan() {
+        use crate::stiffness::faults::{FaultKind, FaultSpec};
+        // a full-width pit 20 um deep beside a pair open by 10 um: that pair touches first,
+        // the pit strip once delta > 20 um; delta = (F + sum k e) / K over both
+        let (mut share, mut springs) = ([0.0; 2], [Vec::new(), Vec::new(), Vec::new()]);
+        let pit = Slices { intact: 0.0, pit: 1.0, depth: 20e-6 };
+        let d = solve_slices(&[2e8, 1e8], &[0.0, 1e-5], &[pit, Slices::HEALTHY], 3000.0, &mut share, &mut springs);
+        assert!((d - 8000.0 / 3e8).abs() < 1e-20, "{d}");
+        assert!((share[0] - 2e8 * (d - 20e-6) / 3000.0).abs() < 1e-14 && (share[0] + share[1] - 1.0).abs() < 1e-14);
+        // a broken tooth: NaN (and unloaded) where its pair alone would carry, the rest finite
+        let broken = FaultSpec { gear: CrackedGear::Pinion, tooth: 2, kind: FaultKind::Broken };
+        let te = ideal(&paper(None).with_faults(&[broken]).unwrap(), 20.0, 200, 1);
+        assert_eq!(te.angle.len(), 5000); // one mesh period asked for, the faults' period given
+        let gaps = te.unloaded.iter().filter(|&&u| u).count();
+        assert!(gaps == 73 || gaps == 74, "{gaps}");
+        assert!((0..5000).all(|i| te.te[i].is_nan() == te.unloaded[i]));
+        assert!(te.unloaded_warning().unwrap().contains(&format!("{gaps} of 5000 positions")));
+        assert!(te.peak_to_peak().is_finite() && ideal(&paper(None), 20.0, 200, 1).unloaded_warning().is_none());
     }
 
     #[test]

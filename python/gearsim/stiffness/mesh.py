@@ -21,6 +21,7 @@ Root models (``root_model``):
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -31,6 +32,7 @@ from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError, ParameterTypeError
 from .crack import Crack, RootModel
+from .faults import Fault, fault_from_dict, split_faults
 from .geometry import GearPair
 
 if TYPE_CHECKING:
@@ -58,14 +60,19 @@ COMPONENTS = (
 )
 
 
-def _check_common(pair: object, crack: object, root_model: object) -> None:
+def _check_common(pair: object, crack: object, root_model: object,
+                  faults: object = ()) -> tuple[Crack | None, tuple[Fault, ...]]:
+    """Checks the common arguments; returns the crack (``crack=`` or the one in ``faults``)
+    and the other faults, each checked on the pair."""
     if not isinstance(pair, GearPair):
         raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(pair).__name__}")
+    if crack is not None and not isinstance(crack, Crack):
+        raise ParameterTypeError(f"crack must be a gearsim.Crack or None, got {type(crack).__name__}")
+    crack, others = split_faults(faults, crack, pair)
     if crack is not None:
-        if not isinstance(crack, Crack):
-            raise ParameterTypeError(f"crack must be a gearsim.Crack or None, got {type(crack).__name__}")
         crack.check_tooth(pair)
     v.option("root_model", root_model)
+    return crack, others
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,19 +131,29 @@ class MeshStiffness:
     angle : ndarray, shape (n,)
         Pinion angle (rad) from 0, when tooth 0 of each gear enters contact; endpoint
         excluded, so the record is periodic: one mesh period when healthy, one revolution of
-        the cracked gear (its tooth count times the mesh period) when cracked.
+        the cracked gear (its tooth count times the mesh period) when cracked, and with
+        faults the period after which they all repeat (:attr:`mesh_periods`).
     total : ndarray, shape (n,)
         Mesh stiffness, the sum over the pairs in contact (N/m).
     per_pair : ndarray, shape (slots, n)
         Stiffness of each pair in contact (N/m): row j is the pair that entered contact j
-        mesh periods before the newest one; 0 when out of contact.
+        mesh periods before the newest one; 0 when out of contact. A pair with a faulty tooth
+        has its no-load contact stiffness (docs/faults.md §5): k times the part of the face
+        width that touches, exactly 0.0 outside a chipped tooth's window or for a broken
+        tooth. A pit's strip does not touch at no load; how it closes under load is the
+        business of :func:`~gearsim.static_transmission_error` and :func:`~gearsim.simulate`.
     contact_position : ndarray, shape (slots, n)
-        That pair's contact position from N1 (m); 0 where ``in_contact`` is False.
+        That pair's contact position from N1 (m); 0 where the slot is out of the mesh
+        (``pinion_tooth`` -1).
     in_contact : ndarray of bool, shape (slots, n)
+        Whether the pair touches at no load: False out of the mesh, and for a faulty pair
+        wherever ``per_pair`` is 0 (its position and teeth are still given there).
     pinion_tooth, wheel_tooth : ndarray of int, shape (slots, n)
-        Tooth indices of each slot's pair; -1 when out of contact.
+        Tooth indices of each slot's pair; -1 when out of the mesh.
     pair, crack, root_model, points_per_mesh
-        The inputs.
+        The inputs (``crack``: the one given as ``crack=`` or in ``faults``).
+    faults : tuple of Spall, ChippedTooth, BrokenTooth
+        The other faults.
     """
 
     angle: np.ndarray
@@ -150,11 +167,14 @@ class MeshStiffness:
     crack: Crack | None
     root_model: str
     points_per_mesh: int
+    faults: tuple[Fault, ...] = ()
 
     def __repr__(self) -> str:
         # a summary: the arrays hold thousands of points
+        faults = f", faults={self.faults!r}" if self.faults else ""
         return (f"MeshStiffness({self.angle.size} points over {self.mesh_periods:g} mesh periods, min {self.min:.4g}, "
-                f"mean {self.mean:.4g}, max {self.max:.4g} N/m, crack={self.crack!r}, root_model={self.root_model!r})")
+                f"mean {self.mean:.4g}, max {self.max:.4g} N/m, crack={self.crack!r}{faults}, "
+                f"root_model={self.root_model!r})")
 
     @property
     def mean(self) -> float:
@@ -173,7 +193,9 @@ class MeshStiffness:
 
     @property
     def mesh_periods(self) -> int:
-        """Mesh periods the record spans: 1 when healthy, the cracked gear's tooth count when cracked."""
+        """Mesh periods the record spans: 1 when healthy, the cracked gear's tooth count when
+        cracked; with faults, their gear's tooth count, lcm(Z1, Z2) with faults on both gears,
+        and the least common multiple of that and the crack's gear's with a crack."""
         return self.angle.size // self.points_per_mesh
 
     def tile(self, repeats: int) -> MeshStiffness:
@@ -205,7 +227,7 @@ class MeshStiffness:
             per_pair=np.tile(self.per_pair, n), contact_position=np.tile(self.contact_position, n),
             in_contact=np.tile(self.in_contact, n), pinion_tooth=teeth(self.pinion_tooth, self.pair.pinion.teeth),
             wheel_tooth=teeth(self.wheel_tooth, self.pair.wheel.teeth), pair=self.pair, crack=self.crack,
-            root_model=self.root_model, points_per_mesh=self.points_per_mesh)
+            root_model=self.root_model, points_per_mesh=self.points_per_mesh, faults=self.faults)
 
     def time(self, pinion_rpm: float) -> np.ndarray:
         """The angle grid as time (s) at a constant pinion speed in rev/min."""
@@ -224,6 +246,7 @@ class MeshStiffness:
             "wheel_tooth": self.wheel_tooth,
             "pair": self.pair.to_dict(),
             "crack": None if self.crack is None else self.crack.to_dict(),
+            "faults": [f.to_dict() for f in self.faults],
             "root_model": self.root_model,
             "points_per_mesh": self.points_per_mesh,
         }
@@ -252,8 +275,10 @@ class MeshStiffness:
         try:
             pair = GearPair.from_dict(meta["pair"])
             crack = None if meta["crack"] is None else Crack(**meta["crack"])
+            # files written before the fault library have no "faults"
+            faults = tuple(fault_from_dict(f) for f in meta.get("faults", []))
             return cls(pair=pair, crack=crack, root_model=meta["root_model"], points_per_mesh=meta["points_per_mesh"],
-                       **{k: arrays[k] for k in _ARRAYS})
+                       faults=faults, **{k: arrays[k] for k in _ARRAYS})
         except KeyError as e:
             raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None
         except (TypeError, ValueError) as e:  # a gear or crack the current classes refuse
@@ -273,28 +298,47 @@ def mesh_stiffness(
     pair: GearPair,
     *,
     crack: Crack | None = None,
+    faults: Sequence[Crack | Fault] = (),
     points_per_mesh: int = 500,
     root_model: RootModel = "block",
 ) -> MeshStiffness:
-    """Time-varying mesh stiffness over one mesh period, or one revolution of a cracked gear.
+    """Time-varying mesh stiffness over one mesh period, or the period of a crack or faults.
 
     Rigid kinematics: the pinion angle advances the contact point along the line of action
     by r_b1 per radian. A crack lowers only the pair holding the cracked tooth, over its whole
-    contact (double, single, double contact), once per revolution of the cracked gear.
+    contact (double, single, double contact), once per revolution of the cracked gear. The
+    other faults (docs/faults.md) change only the pairs holding their tooth: a spall takes
+    its width out of the contact over its extent, a chip cuts the contact short, a broken
+    tooth leaves its pairs at exactly 0.
 
     Parameters
     ----------
     pair : GearPair
     crack : Crack, optional
         A crack on one tooth of the pinion or of the wheel.
+    faults : list or tuple, default ()
+        :class:`~gearsim.Spall`, :class:`~gearsim.ChippedTooth`, :class:`~gearsim.BrokenTooth`,
+        on any teeth of either gear, and at most one :class:`~gearsim.Crack` (which then
+        acts as ``crack=``; not both). The record spans the period after which they all
+        repeat: the faulty gear's revolution, the hunting period lcm(Z1, Z2) with faults on
+        both gears, or the least common multiple of that and the cracked gear's revolution.
     points_per_mesh : int, default 500
-        Grid points per mesh period (2 pi / Z1 of pinion rotation), 2 to 100000.
+        Grid points per mesh period (2 pi / Z1 of pinion rotation), 2 to 100000, and with
+        faults at most 10 million points in the record.
     root_model : {"block", "tian"}
         See the module docstring.
 
     Returns
     -------
     MeshStiffness
+
+    Raises
+    ------
+    gearsim.errors.ParameterError
+        A fault on a tooth the gear does not have or off the active flank, a chip deeper than
+        the active profile, a grid out of range.
+    gearsim.errors.ParameterTypeError
+        ``faults`` not a list or tuple of gearsim faults.
 
     Examples
     --------
@@ -305,13 +349,17 @@ def mesh_stiffness(
     >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), crack=gearsim.Crack(1e-3), points_per_mesh=100)
     >>> k.angle.shape  # one pinion revolution: 25 mesh periods
     (2500,)
+    >>> k = gearsim.mesh_stiffness(gearsim.GearPair.paper(), faults=[gearsim.BrokenTooth(3, gear="wheel")],
+    ...                            points_per_mesh=200)
+    >>> k.mesh_periods, int((k.total == 0.0).sum())  # a wheel revolution; alone over (2 - eps) p_b
+    (30, 73)
     """
-    _check_common(pair, crack, root_model)
+    crack, others = _check_common(pair, crack, root_model, faults)
     n = v.integer("points_per_mesh", points_per_mesh, 2)
     if n > 100_000:
         raise ParameterError(f"points_per_mesh = {n} is out of range: 2 <= points_per_mesh <= 100000")
-    out = _core.mesh_stiffness(pair.pinion, pair.wheel, n, root_model, crack)
-    return MeshStiffness(pair=pair, crack=crack, root_model=root_model, points_per_mesh=n, **out)
+    out = _core.mesh_stiffness(pair.pinion, pair.wheel, n, root_model, crack, list(others))
+    return MeshStiffness(pair=pair, crack=crack, root_model=root_model, points_per_mesh=n, faults=others, **out)
 
 
 def pair_stiffness(

@@ -11,8 +11,10 @@ The quasi-static deflection delta solves
 
 exactly, by taking the pairs in order of separation (the kernel's ``static_deflection``): the
 loaded static transmission error along the line of action, with rigid kinematics and without
-the backlash. Each pair carries k_i max(delta - e_i, 0) / F of the load. The Rust kernel is
-``src/stiffness/transmission.rs``.
+the backlash. Each pair carries k_i max(delta - e_i, 0) / F of the load. A pair holding a
+faulty tooth (docs/faults.md §6) enters the sum as its slices: its intact face width at e_i
+and a pit's width at e_i plus the pit's depth, and it carries the sum of their loads. The Rust
+kernel is ``src/stiffness/transmission.rs``.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError, ParameterTypeError
 from .crack import Crack, RootModel
+from .faults import Fault
 from .geometry import GearPair
 from .mesh import _check_common, pair_stiffness
 from .modification import ReliefShape, ToothModification
@@ -66,15 +69,6 @@ def _periods(pair: GearPair, revolution: object) -> int:
     raise ParameterTypeError(f"revolution must be a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
 
 
-def _check_faults(faults: object) -> None:
-    if isinstance(faults, (str, bytes)) or not isinstance(faults, Sequence):
-        raise ParameterTypeError(f"faults must be a sequence of faults, got {type(faults).__name__} {faults!r}")
-    if len(faults) > 0:
-        raise ParameterError(f"faults = {list(faults)!r} is out of range: the fault library (spalls, chipped and broken "
-                             "teeth) is not implemented yet, so only an empty sequence is accepted; a root crack is "
-                             "crack=gearsim.Crack(...)")
-
-
 def _modification(name: str, m: object) -> ToothModification | None:
     if m is None or isinstance(m, ToothModification):
         return m
@@ -91,11 +85,14 @@ class TransmissionError:
         Pinion angle (rad) from 0, when tooth 0 of each gear enters contact; endpoint
         excluded: one mesh period, a pinion revolution or the hunting period.
     te : ndarray, shape (n,)
-        Deflection along the line of action (m), backlash excluded; ``inf`` where no pair can
-        carry load (:attr:`unloaded`).
+        Deflection along the line of action (m), backlash excluded; NaN where no pair can
+        carry load (:attr:`unloaded`: a broken tooth, or a chip deeper than the overlap of
+        contact, leaves no tooth touching there, and no static deflection carries the load;
+        :func:`static_transmission_error` warns).
     load_share : ndarray, shape (n, slots)
         Share of the mesh force that each pair carries (sums to 1 over a row where loaded; 0
-        for a pair out of contact or standing open). Column j is the pair that entered
+        for a pair out of contact or standing open; a faulty pair's share is the sum of its
+        slices', docs/faults.md §6). Column j is the pair that entered
         contact j mesh periods before the newest one, as row j of
         :attr:`MeshStiffness.per_pair <gearsim.MeshStiffness.per_pair>`. At zero torque, the
         limit of a vanishing load: the pairs at the smallest separation in proportion to their
@@ -105,14 +102,16 @@ class TransmissionError:
     pinion_tooth, wheel_tooth : ndarray of int, shape (n, slots)
         Each pair's teeth; -1 out of contact.
     unloaded : ndarray of bool, shape (n,)
-        Positions where the total stiffness is 0; :attr:`peak_to_peak` and :attr:`mean` skip
-        them.
+        Positions where no pair can carry load (no tooth touches, whatever the deflection);
+        :attr:`peak_to_peak`, :attr:`mean`, :attr:`min` and :attr:`max` skip them.
     torque : float
         Pinion torque (N m).
     force : float
         Mesh force F = T / r_b1 along the line of action (N).
     pair, points_per_mesh, revolution, crack, root_model
-        The inputs.
+        The inputs (``crack``: the one given as ``crack=`` or in ``faults``).
+    faults : tuple of Spall, ChippedTooth, BrokenTooth
+        The other faults.
     """
 
     angle: np.ndarray
@@ -129,11 +128,13 @@ class TransmissionError:
     revolution: Span
     crack: Crack | None
     root_model: str
+    faults: tuple[Fault, ...] = ()
 
     def __repr__(self) -> str:
         # a summary: the arrays hold thousands of points
+        faults = f", faults={self.faults!r}" if self.faults else ""
         return (f"TransmissionError({self.angle.size} points over {self.mesh_periods} mesh periods at {self.torque:g} N m, "
-                f"peak-to-peak {self.peak_to_peak:.4g} m, mean {self.mean:.4g} m, crack={self.crack!r})")
+                f"peak-to-peak {self.peak_to_peak:.4g} m, mean {self.mean:.4g} m, crack={self.crack!r}{faults})")
 
     @property
     def _loaded(self) -> np.ndarray:
@@ -193,6 +194,7 @@ class TransmissionError:
             "points_per_mesh": self.points_per_mesh,
             "revolution": self.revolution,
             "crack": None if self.crack is None else self.crack.to_dict(),
+            "faults": [f.to_dict() for f in self.faults],
             "root_model": self.root_model,
         }
 
@@ -212,7 +214,8 @@ class TransmissionError:
         attrs = {"torque": self.torque, "force": self.force, "peak_to_peak": self.peak_to_peak, "mean": self.mean,
                  "points_per_mesh": self.points_per_mesh, "revolution": str(self.revolution), "root_model": self.root_model,
                  "pair": json.dumps(self.pair.to_dict()),
-                 "crack": "null" if self.crack is None else json.dumps(self.crack.to_dict())}
+                 "crack": "null" if self.crack is None else json.dumps(self.crack.to_dict()),
+                 "faults": json.dumps([f.to_dict() for f in self.faults])}
         coords = {"angle": ("angle", self.angle, {"units": "rad"}), "pair": np.arange(self.load_share.shape[1])}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -228,7 +231,7 @@ def static_transmission_error(
     torque: float,
     *,
     points_per_mesh: int = 200,
-    faults: Sequence[object] = (),
+    faults: Sequence[Crack | Fault] = (),
     revolution: Span = False,
     root_model: RootModel = "block",
     crack: Crack | None = None,
@@ -237,7 +240,8 @@ def static_transmission_error(
 
     Each gear's modification and deviations (``Gear(modification=, errors=)``) set the pairs'
     separations; the potential-energy engine sets their stiffness (with the cracked tooth's
-    own curve when ``crack`` is given).
+    own curve when ``crack`` is given), and the faults the part of it that carries
+    (docs/faults.md §6).
 
     Parameters
     ----------
@@ -248,10 +252,15 @@ def static_transmission_error(
     points_per_mesh : int, default 200
         Grid points per mesh period (2 pi / Z1 of pinion rotation), 2 to 100000, and at most
         10 million positions in the whole record.
-    faults : sequence, default ()
-        Reserved for the fault library (spalls, chipped and broken teeth), which is not
-        implemented yet: only an empty sequence is accepted, anything else raises
-        :class:`~gearsim.errors.ParameterError`. A root crack is ``crack=``.
+    faults : list or tuple, default ()
+        :class:`~gearsim.Spall`, :class:`~gearsim.ChippedTooth`, :class:`~gearsim.BrokenTooth`
+        and at most one :class:`~gearsim.Crack` (which then acts as ``crack=``; not both).
+        A pair holding a faulty tooth carries with its slices: the intact face width at its
+        separation e, a pit's width once the deflection passes e plus the pit's depth, nothing
+        outside a chip's window or for a broken tooth. The record then spans at least the
+        faults' period (as :func:`~gearsim.mesh_stiffness`): the least common multiple of it
+        and the span ``revolution`` asks for. Where no pair can carry, ``te`` is NaN and a
+        :class:`~gearsim.errors.ValidityWarning` says at how many positions.
     revolution : bool or "hunting", default False
         False: one mesh period from pinion angle 0 (pinion tooth 0 and wheel tooth 0
         entering, the pair behind them leaving), enough for identical teeth. True: one pinion
@@ -271,8 +280,16 @@ def static_transmission_error(
     Raises
     ------
     gearsim.errors.ParameterError
-        A torque below 0 or not finite, a grid out of range, a non-empty ``faults``, a relief
-        longer than the path of contact.
+        A torque below 0 or not finite, a grid out of range, a fault on a tooth the gear does
+        not have or off the active flank, a relief longer than the path of contact.
+    gearsim.errors.ParameterTypeError
+        ``faults`` not a list or tuple of gearsim faults.
+
+    Warns
+    -----
+    gearsim.errors.ValidityWarning
+        Where no tooth pair is in contact (a broken tooth, a deep chip): the transmission
+        error is undefined there.
 
     Examples
     --------
@@ -286,15 +303,18 @@ def static_transmission_error(
     >>> relieved = gearsim.GearPair(replace(pair.pinion, modification=m), replace(pair.wheel, modification=m))
     >>> round(gearsim.static_transmission_error(relieved, 20.0).peak_to_peak * 1e6, 3)
     0.177
+    >>> chipped = gearsim.static_transmission_error(pair, 20.0, faults=[gearsim.ChippedTooth(0.5e-3)])
+    >>> chipped.mesh_periods, round(chipped.max * 1e6, 3)  # a pinion revolution; um
+    (25, 3.489)
     """
-    _check_common(pair, crack, root_model)
-    _check_faults(faults)
+    crack, others = _check_common(pair, crack, root_model, faults)
     t = v.number("torque", torque)
     n = v.count("points_per_mesh", points_per_mesh)
     periods = _periods(pair, revolution)
-    out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack)
+    out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack, list(others))
+    v.warn_validity(out.pop("warnings"))
     return TransmissionError(torque=t, pair=pair, points_per_mesh=n, revolution=revolution, crack=crack,
-                             root_model=root_model, **out)
+                             root_model=root_model, faults=others, **out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -311,8 +331,8 @@ class HarrisMap:
         at each torque (column).
     modifications : tuple of ToothModification or None
         Each applied to both gears in place of their own (None: unmodified).
-    pair, points_per_mesh, revolution, root_model
-        The inputs.
+    pair, points_per_mesh, revolution, root_model, crack, faults
+        The inputs (``crack``: the one in ``faults``; ``faults``: the others).
     """
 
     torque: np.ndarray
@@ -323,6 +343,8 @@ class HarrisMap:
     points_per_mesh: int
     revolution: Span
     root_model: str
+    crack: Crack | None = None
+    faults: tuple[Fault, ...] = ()
 
     @property
     def labels(self) -> list[str]:
@@ -352,6 +374,8 @@ class HarrisMap:
             "points_per_mesh": self.points_per_mesh,
             "revolution": self.revolution,
             "root_model": self.root_model,
+            "crack": None if self.crack is None else self.crack.to_dict(),
+            "faults": [f.to_dict() for f in self.faults],
         }
 
     def to_xarray(self) -> Any:
@@ -381,6 +405,7 @@ def harris_map(
     points_per_mesh: int = 200,
     revolution: Span = False,
     root_model: RootModel = "block",
+    faults: Sequence[Crack | Fault] = (),
 ) -> HarrisMap:
     """Peak-to-peak LSTE against torque for each modification: the Harris map.
 
@@ -393,8 +418,9 @@ def harris_map(
         Pinion torques (N m), each finite and >= 0.
     modifications : sequence of ToothModification or None
         Each applied to both gears (None: unmodified teeth).
-    points_per_mesh, revolution, root_model
-        As for :func:`static_transmission_error`.
+    points_per_mesh, revolution, root_model, faults
+        As for :func:`static_transmission_error` (a crack goes in ``faults``); positions
+        where a fault leaves no pair carrying are skipped, as there.
 
     Returns
     -------
@@ -409,9 +435,7 @@ def harris_map(
     array([[0.   , 0.729, 1.458],
            [1.494, 0.801, 0.177]])
     """
-    if not isinstance(pair, GearPair):
-        raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(pair).__name__}")
-    v.option("root_model", root_model)
+    crack, others = _check_common(pair, None, root_model, faults)
     try:
         t = np.array(torques, dtype=float, ndmin=1)
     except (TypeError, ValueError):
@@ -424,9 +448,10 @@ def harris_map(
     mods = tuple(_modification(f"modifications[{i}]", m) for i, m in enumerate(modifications))
     n = v.count("points_per_mesh", points_per_mesh)
     periods = _periods(pair, revolution)
-    out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model)
+    out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model,
+                                       crack, list(others))
     return HarrisMap(torque=t, modifications=mods, pair=pair, points_per_mesh=n, revolution=revolution,
-                     root_model=root_model, **out)
+                     root_model=root_model, crack=crack, faults=others, **out)
 
 
 def design_tip_relief(
@@ -456,7 +481,9 @@ def design_tip_relief(
     Parameters
     ----------
     pair : GearPair
-        Its deviations are kept; its own modifications are ignored.
+        Its deviations are kept; its own modifications are ignored. The relief is designed for
+        sound teeth: there is no ``faults=`` (check a design on a faulty pair with
+        :func:`harris_map`).
     torque : float
         Design pinion torque (N m), finite and > 0.
     shape : {"linear", "parabolic"}
