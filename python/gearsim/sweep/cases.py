@@ -262,7 +262,7 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     sim_args = {"system": system, "crack": crack, "speed": speed, "faults": faults, **sim}
     from .. import __version__
 
-    spec = {
+    spec: dict[str, Any] = {
         "system": system.to_dict(),
         "crack": None if crack is None else {f.name: getattr(crack, f.name) for f in fields(crack)},
         "simulate": {k: sim.get(k, _SIM_DEFAULTS[k]) for k in _SIMULATE},
