@@ -171,7 +171,7 @@ def test_none_is_nan_among_numbers_in_the_dataset():
     ({"tip_relief": -1e-6, "tip_relief_length": 3e-3}, ParameterError, (r"tip_relief = -1e-06 is out of range: a finite "
                                                                       r"number >= 0 \(m\)")),
     ({"tip_relief": 4e-6}, ParameterError, r"tip_relief_length = 0.0 is out of range: > 0 \(m\) when the relief"),
-    ({"tip_relief": 4e-6, "tip_relief_length": 0.1}, ParameterError, (r"tip_relief_length \+ root_relief_length = 0.1 "
+    ({"tip_relief": 4e-6, "tip_relief_length": 0.1}, ParameterError, (r"tip_relief_length = 0.1 "
                                                                      r"is out of range: at most the path of contact")),
     ({"tip_relief": 4e-6, "tip_relief_length": 3e-3, "relief_shape": "cubic"}, ParameterError,
      r"relief_shape = 'cubic' is not one of 'linear', 'parabolic'"),
