@@ -9,5 +9,6 @@ pub mod params;
 pub mod record;
 pub mod simulate;
 pub mod speed;
+pub mod start;
 pub mod torque;
 pub mod tvms;
