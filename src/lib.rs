@@ -7,3 +7,4 @@ pub mod stiffness;
 mod python;
 pub mod signal;
 pub mod simd;
+pub mod trig;

@@ -121,7 +121,7 @@ impl PairContact {
         };
         for h in &self.transmission_error {
             let w = h.harmonic * self.z1;
-            let (s, c) = (w * theta + h.phase).sin_cos();
+            let (s, c) = crate::trig::sin_cos(w * theta + h.phase);
             e += h.amplitude * s;
             de += h.amplitude * c * w;
         }
@@ -206,15 +206,16 @@ impl GearModel {
         let b = self.p.backlash;
         let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
         let du = self.r_p * z[9] - self.r_g * z[10] - z[13] + z[15];
+        let s0 = self.contact_start + travel - mode.n as f64 * self.base_pitch;
+        let phases = c.separation.as_ref().map_or([0.0; 4], |sep| sep.form_phases(s0));
         for e in 0..mode.elements {
             let j = mode.parent[e] as usize;
             let s = self.contact_start + travel - (mode.n - j as i64) as f64 * self.base_pitch;
-            let (tp, tw) = self.teeth_of(mode.n - j as i64);
             let r = mode.rigid[e] + ec;
             let (flank, d_flank, relief, d_relief) = match &c.separation {
                 Some(sep) => {
-                    let (p, dp) = sep.flank_in(tp, tw, s, mode.relief[e]);
                     let (q, dq) = sep.relief_in(s, mode.relief[e]);
+                    let (p, dp) = sep.flank_at(&mode.profile[e], s, &phases, (q, dq));
                     (p, dp, q, dq)
                 }
                 None => (0.0, 0.0, 0.0, 0.0),

@@ -14,6 +14,7 @@ use super::torque::{self, TorqueHarmonic};
 use crate::ode::Rhs;
 use crate::stiffness::crack::CrackedGear;
 use crate::stiffness::faults::{FaultSet, Slices};
+use crate::stiffness::separation::StripProfile;
 use nalgebra::SVector;
 
 pub type State = SVector<f64, 16>;
@@ -54,6 +55,8 @@ pub struct Mode {
     pub rigid: [f64; MAX_ELEMENTS],
     /// Per-pair path only: the reliefs each element lies in (`Separation::relief_mask`).
     pub relief: [u8; MAX_ELEMENTS],
+    /// Per-pair path only: each element's teeth' profile-deviation constants.
+    pub profile: [StripProfile; MAX_ELEMENTS],
     /// The nominal acceleration Omega' of a piecewise-linear speed profile over the segment
     /// (rad/s^2; 0 without a profile). Locked like the rest: Omega' jumps at the profile's
     /// kinks, which are segment ends, and a stage landing on the end must see this side.
@@ -190,6 +193,7 @@ impl GearModel {
             state: [region; MAX_ELEMENTS],
             rigid: [0.0; MAX_ELEMENTS],
             relief: [0; MAX_ELEMENTS],
+            profile: [StripProfile::default(); MAX_ELEMENTS],
             accel: self.speed.as_ref().map_or(0.0, |s| s.omega_dot(t)),
         };
         for j in 0..MAX_PAIRS {
@@ -207,6 +211,7 @@ impl GearModel {
             if let Some(c) = &self.contact {
                 let rigid = c.rigid(tp, tw);
                 let relief = c.separation.as_ref().map_or(0, |sep| sep.relief_mask(s));
+                let profile = c.separation.as_ref().map_or(StripProfile::default(), |sep| sep.strip_profile(tp, tw, j, self.base_pitch));
                 for (fraction, depth) in [(slices.intact, 0.0), (slices.pit, slices.depth)] {
                     if fraction > 0.0 && mode.elements < MAX_ELEMENTS {
                         let e = mode.elements;
@@ -215,6 +220,7 @@ impl GearModel {
                         mode.depth[e] = depth;
                         mode.rigid[e] = rigid;
                         mode.relief[e] = relief;
+                        mode.profile[e] = profile;
                         mode.elements += 1;
                     }
                 }

@@ -9,7 +9,7 @@
 
 use super::dop853_stages as stages;
 use super::dop853_tableau as tab;
-use super::{Dense, OdeError, Options, Rhs, SegmentEnd, SegmentSolver, Stats, report_step};
+use super::{Dense, OdeError, Options, Rhs, SegmentEnd, SegmentSolver, Stats, clear_of_events, report_step};
 use nalgebra::SVector;
 
 /// The dense-output polynomial of one accepted step.
@@ -244,8 +244,13 @@ impl<const N: usize> SegmentSolver<N> for Dop853<N> {
                 return Err(OdeError::TooManySteps { t, steps: self.options.max_steps });
             }
             events(t_new, &y_new, &mut g_new[..n_events]);
-            // with events every step gets a dense output: grazes are looked for inside it
-            if n_events > 0 || wants_dense(t, t_new) {
+            // a step with events gets a dense output, grazes looked for inside it, unless the
+            // events are clearly far (no sample needing it either)
+            let sampled = wants_dense(t, t_new);
+            let clear = n_events > 0
+                && !sampled
+                && clear_of_events(t, &y, &fy, t_new, &y_new, &f_new, &g_old[..n_events], &g_new[..n_events], &mut events);
+            if !clear && (n_events > 0 || sampled) {
                 let dense = self.dense(&mut f, t, t_new, &y, &y_new, &fy, &f_new, &mut k);
                 if let Some(end) = report_step(&dense, &g_old[..n_events], &g_new[..n_events], &mut events, &mut on_step, first_step) {
                     return Ok(end);

@@ -168,6 +168,61 @@ const EVENT_SUBDIVISIONS: usize = 4;
 /// `dynamics::model::MAX_ELEMENTS`).
 pub const MAX_EVENTS: usize = 12;
 
+/// Whether no event function can cross zero within the step [t0, t1], judged without the
+/// step's dense output (three more stages): every function, evaluated at the step ends and
+/// at the interior check points of `first_event` on the cubic Hermite interpolant of the
+/// states (y, f at both ends, free), keeps one sign and stays farther from 0 than a tenth of
+/// its variation over the step. The cubic's error is about (omega h)^4 / 384 of an
+/// oscillation's amplitude, 0.3 % at omega h = 1, where the variation is of the order of the
+/// amplitude; an 8th-order step at the tolerances used is shorter, so the margin is many
+/// times the interpolation error. Any doubt (a value near 0, a function just restarted on
+/// its surface) sends the step to the exact search.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn clear_of_events<const N: usize>(
+    t0: f64,
+    y0: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    t1: f64,
+    y1: &SVector<f64, N>,
+    f1: &SVector<f64, N>,
+    g_old: &[f64],
+    g_new: &[f64],
+    events: &mut impl FnMut(f64, &SVector<f64, N>, &mut [f64]),
+) -> bool {
+    let n = g_old.len();
+    let h = t1 - t0;
+    let mut lo = [0.0; MAX_EVENTS];
+    let mut hi = [0.0; MAX_EVENTS];
+    for i in 0..n {
+        if g_old[i] == 0.0 || g_new[i] == 0.0 || g_old[i].signum() != g_new[i].signum() {
+            return false;
+        }
+        lo[i] = g_old[i].min(g_new[i]);
+        hi[i] = g_old[i].max(g_new[i]);
+    }
+    let mut g = [0.0; MAX_EVENTS];
+    for k in 1..EVENT_SUBDIVISIONS {
+        let th = k as f64 / EVENT_SUBDIVISIONS as f64;
+        // cubic Hermite basis on [0, 1]
+        let (th2, th3) = (th * th, th * th * th);
+        let (a0, a1) = (2.0 * th3 - 3.0 * th2 + 1.0, -2.0 * th3 + 3.0 * th2);
+        let (b0, b1) = ((th3 - 2.0 * th2 + th) * h, (th3 - th2) * h);
+        let y = y0 * a0 + y1 * a1 + f0 * b0 + f1 * b1;
+        events(t0 + h * th, &y, &mut g[..n]);
+        for i in 0..n {
+            if g[i] == 0.0 || g[i].signum() != g_old[i].signum() {
+                return false;
+            }
+            lo[i] = lo[i].min(g[i]);
+            hi[i] = hi[i].max(g[i]);
+        }
+    }
+    (0..n).all(|i| {
+        let margin = 0.1 * (hi[i] - lo[i]);
+        lo[i] > margin || hi[i] < -margin
+    })
+}
+
 /// The earliest root of any event function that changes sign over the step (at its ends or
 /// between the interior check points), found by the Illinois variant of regula falsi on the
 /// dense output. A function whose start value is 0 (a restart on its surface) is not

@@ -7,6 +7,7 @@
 //! along the two flanks the contact is (tip and root relief, profile deviations).
 
 use super::geometry::PairGeometry;
+use crate::trig::sin_cos;
 use crate::error::{GearError, Result, real};
 use crate::options::options;
 
@@ -207,6 +208,21 @@ impl ToothTable {
     }
 }
 
+/// The per-tooth constants of one strip's profile deviations (`Separation::strip_profile`):
+/// each gear's slope deviation f_H (m), form half-amplitude f_f / 2 (m) and the sin and cos
+/// of the fixed angle its form sinusoid is turned by from slot 0's. Zero for ideal teeth.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StripProfile {
+    slope_p: f64,
+    amp_p: f64,
+    sin_p: f64,
+    cos_p: f64,
+    slope_w: f64,
+    amp_w: f64,
+    sin_w: f64,
+    cos_w: f64,
+}
+
 /// One gear's tooth surfaces: its modification and, if any, its deviations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearSurface {
@@ -286,7 +302,7 @@ impl Separation {
         for (table, angle, rate) in [(&self.pinion.errors, theta, 1.0), (&self.wheel.errors, rho * theta, rho)] {
             if let Some(t) = table {
                 if t.runout != 0.0 {
-                    let (s, c) = (angle + t.runout_phase).sin_cos();
+                    let (s, c) = sin_cos(angle + t.runout_phase);
                     e += t.runout * s;
                     de += t.runout * c * rate;
                 }
@@ -376,6 +392,67 @@ impl Separation {
             let (d, dd) = t.profile(tw, (self.s_d - s) * inv, self.pivot_wheel);
             e -= d;
             de += dd * inv;
+        }
+        (e, de)
+    }
+
+    /// The profile deviations of the strip of pair slot `slot` (its contact `slot` base
+    /// pitches `pitch` (m) beyond slot 0's) with pinion tooth `tp` and wheel tooth `tw`, for
+    /// `flank_at`.
+    pub fn strip_profile(&self, tp: usize, tw: usize, slot: usize, pitch: f64) -> StripProfile {
+        let offset = slot as f64 * pitch / self.path;
+        let mut out = StripProfile::default();
+        if let Some(t) = &self.pinion.errors {
+            let c = std::f64::consts::TAU * t.form_cycles * offset + t.form_phase[tp];
+            (out.sin_p, out.cos_p) = c.sin_cos();
+            (out.slope_p, out.amp_p) = (t.profile_slope[tp], 0.5 * t.profile_form[tp]);
+        }
+        if let Some(t) = &self.wheel.errors {
+            let c = -std::f64::consts::TAU * t.form_cycles * offset + t.form_phase[tw];
+            (out.sin_w, out.cos_w) = c.sin_cos();
+            (out.slope_w, out.amp_w) = (t.profile_slope[tw], 0.5 * t.profile_form[tw]);
+        }
+        out
+    }
+
+    /// The form sinusoids' phases of pair slot 0 in contact at `s0` (m from N1), for
+    /// `flank_at`: (sin, cos) of 2 pi cycles s_hat on the pinion, then on the wheel.
+    #[inline]
+    pub fn form_phases(&self, s0: f64) -> [f64; 4] {
+        let inv = 1.0 / self.path;
+        let mut out = [0.0, 1.0, 0.0, 1.0];
+        if let Some(t) = &self.pinion.errors {
+            (out[0], out[1]) = sin_cos(std::f64::consts::TAU * t.form_cycles * (s0 - self.s_a) * inv);
+        }
+        if let Some(t) = &self.wheel.errors {
+            (out[2], out[3]) = sin_cos(std::f64::consts::TAU * t.form_cycles * (self.s_d - s0) * inv);
+        }
+        out
+    }
+
+    /// `flank_in` with the reliefs `(q, dq)` (`relief_in`) already evaluated and the form
+    /// sinusoids turned from slot 0's phases (`form_phases`) by the strip's fixed angle
+    /// (`strip_profile`): sin(a + c) = sin a cos c + cos a sin c, so one sin_cos per gear
+    /// serves every strip. Equal to `flank_in` to round-off.
+    #[inline]
+    pub fn flank_at(&self, strip: &StripProfile, s: f64, phases: &[f64; 4], relief: (f64, f64)) -> (f64, f64) {
+        let (mut e, mut de) = relief;
+        let inv = 1.0 / self.path;
+        if let Some(t) = &self.pinion.errors {
+            let w = std::f64::consts::TAU * t.form_cycles;
+            let sin = phases[0] * strip.cos_p + phases[1] * strip.sin_p;
+            let cos = phases[1] * strip.cos_p - phases[0] * strip.sin_p;
+            let s_hat = (s - self.s_a) * inv;
+            e -= strip.slope_p * (s_hat - self.pivot_pinion) + strip.amp_p * sin;
+            de -= (strip.slope_p + strip.amp_p * w * cos) * inv;
+        }
+        if let Some(t) = &self.wheel.errors {
+            let w = std::f64::consts::TAU * t.form_cycles;
+            let sin = phases[2] * strip.cos_w + phases[3] * strip.sin_w;
+            let cos = phases[3] * strip.cos_w - phases[2] * strip.sin_w;
+            let s_hat = (self.s_d - s) * inv;
+            e -= strip.slope_w * (s_hat - self.pivot_wheel) + strip.amp_w * sin;
+            de += (strip.slope_w + strip.amp_w * w * cos) * inv;
         }
         (e, de)
     }
@@ -478,6 +555,45 @@ mod tests {
             let d = sep.flank(3, 0, s).1;
             assert!((fd - d).abs() < 1e-6 * d.abs().max(1e-3), "{frac}: {fd} vs {d}");
         }
+    }
+
+    #[test]
+    fn turned_form_phases_give_the_flank_to_round_off() {
+        let g = paper();
+        let m = relief(4e-6, 3e-3, ReliefShape::Linear);
+        let table = |z: usize, cycles: f64| ToothTable {
+            profile_slope: (0..z).map(|k| 1e-6 * (k as f64 * 0.7).sin()).collect(),
+            profile_form: (0..z).map(|k| 2e-6 + 1e-7 * k as f64).collect(),
+            form_phase: (0..z).map(|k| 0.9 * k as f64).collect(),
+            form_cycles: cycles,
+            pitch_position: vec![0.0; z],
+            runout: 0.0,
+            runout_phase: 0.0,
+        };
+        let sep = Separation::new(
+            &g,
+            GearSurface { modification: m, errors: Some(table(25, 3.5)) },
+            GearSurface { modification: m, errors: Some(table(30, 2.5)) },
+        )
+        .unwrap()
+        .unwrap();
+        let pb = g.base_pitch;
+        let mut worst: f64 = 0.0;
+        for frac in [0.0, 0.13, 0.5, 0.77, 1.0] {
+            let s0 = g.contact_start + frac * pb;
+            let phases = sep.form_phases(s0);
+            for slot in 0..2 {
+                let s = s0 + slot as f64 * pb;
+                let (tp, tw) = (7 + slot, 11 + 2 * slot);
+                let mask = sep.relief_mask(s);
+                let (e, de) = sep.flank_at(&sep.strip_profile(tp, tw, slot, pb), s, &phases, sep.relief_in(s, mask));
+                let (e_ref, de_ref) = sep.flank_in(tp, tw, s, mask);
+                // both sum the same terms of a few um; the turned sinusoid differs by the
+                // rounding of two products and an angle of a few rad: a few ulps of 1e-5 m
+                worst = worst.max((e - e_ref).abs() / 1e-5).max((de - de_ref).abs() / de_ref.abs().max(1e-3));
+            }
+        }
+        assert!(worst < 64.0 * f64::EPSILON, "{worst}");
     }
 
     #[test]
