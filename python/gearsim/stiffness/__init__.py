@@ -10,8 +10,9 @@ from .geometry import Gear, GearPair
 from .iso6336 import Iso6336Stiffness, iso6336_stiffness
 from .modification import ToothModification
 from .mesh import COMPONENTS, MeshStiffness, PairStiffness, mesh_stiffness, pair_stiffness
+from .relief_design import design_tip_relief
 from .tooth_errors import ErrorTable, Iso1328Tolerances, ToothErrors, iso1328_tolerances
-from .transmission_error import HarrisMap, TransmissionError, design_tip_relief, harris_map, static_transmission_error
+from .transmission_error import HarrisMap, TransmissionError, harris_map, static_transmission_error
 
 __all__ = ["Gear", "GearPair", "Crack", "CrackGeometry", "Spall", "ChippedTooth", "BrokenTooth", "COMPONENTS", "MeshStiffness", "PairStiffness", "mesh_stiffness",
            "pair_stiffness", "Iso6336Stiffness", "iso6336_stiffness", "ToothModification", "ToothErrors", "ErrorTable",
