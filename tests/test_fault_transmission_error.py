@@ -193,7 +193,7 @@ def test_reference_numbers_of_the_paper_pair():
     assert abs(full.max - (healthy.te[i] + 20 * UM)) < 1e-14 * full.max and abs(full.max / UM - 23.309) < 5e-4
 
 
-@pytest.mark.parametrize("revolution, periods", [(False, 30), (True, 150), ("hunting", 150)])
+@pytest.mark.parametrize("revolution, periods", [(None, 30), (False, 30), (True, 150), ("hunting", 150)])
 def test_the_record_covers_the_faults_period(revolution, periods):
     te = solve([gearsim.ChippedTooth(0.5 * MM, tooth=4, gear="wheel")], points_per_mesh=10, revolution=revolution)
     assert te.mesh_periods == periods and te.revolution == revolution

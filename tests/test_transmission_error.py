@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import gearsim
-from gearsim.errors import ParameterError, ParameterTypeError
+from gearsim.errors import ParameterError, ParameterTypeError, ValidityWarning
 
 UM = 1e-6
 PAPER = gearsim.GearPair.paper()
@@ -239,8 +239,9 @@ def test_runout_is_a_uniform_shift_with_unchanged_shares():
     tp, tw = pair.pinion.error_table, pair.wheel.error_table
     # runout only: every other deviation is zero
     assert not any(np.any(np.asarray(a) != 0) for t in (tp, tw) for a in (t.profile_slope, t.profile_form, t.pitch_position))
-    te = gearsim.static_transmission_error(pair, 20.0, revolution=True)
-    ideal = gearsim.static_transmission_error(PAPER, 20.0, revolution=True)
+    te = gearsim.static_transmission_error(pair, 20.0)  # runout on both gears: the hunting period
+    assert te.mesh_periods == 150
+    ideal = gearsim.static_transmission_error(PAPER, 20.0, revolution="hunting")
     shift = tp.runout * np.sin(te.angle + tp.runout_phase) + tw.runout * np.sin(te.angle * 25 / 30 + tw.runout_phase)
     assert np.abs(shift).max() > 1 * UM
     # the shift adds to a 3 um deflection: round-off of a few ulps of 1e-5 m
@@ -255,7 +256,10 @@ def test_profile_and_pitch_deviations_match_the_reference():
     wheel = dict(profile_slope=rng.normal(0, 2 * UM, 30), single_pitch=rng.normal(0, 2 * UM, 30))
     pair = relieved(PAPER, gearsim.ToothModification.long(PAPER, 3 * UM))
     pair = with_errors(pair, pinion=pinion, wheel=wheel)
-    te = gearsim.static_transmission_error(pair, 20.0, points_per_mesh=50, revolution=True)
+    # a pinion revolution does not meet every wheel tooth with every pinion tooth: it warns
+    with pytest.warns(ValidityWarning, match=r"^revolution = True covers 25 mesh periods, but with the pinion's tooth "
+                      r"errors and the wheel's tooth errors the mesh repeats only after 150"):
+        te = gearsim.static_transmission_error(pair, 20.0, points_per_mesh=50, revolution=True)
     assert_matches_reference(te, pair)
     assert (te.load_share == 0).any()  # pitch steps of a few um open pairs at 20 N m
     # the hunting period meets every wheel tooth with every pinion tooth that it can
@@ -329,7 +333,8 @@ def test_results_convert_and_plot():
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, faults=[object()]), ParameterTypeError, r"^faults\[0\] must be a"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, faults="spall"), ParameterTypeError, "faults must be a list"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, revolution="yes"), ParameterError, r"^revolution = 'yes' is not"),
-    (lambda: gearsim.static_transmission_error(PAPER, 20.0, revolution=1), ParameterTypeError, "revolution must be a bool"),
+    (lambda: gearsim.static_transmission_error(PAPER, 20.0, revolution=1), ParameterTypeError,
+     r"^revolution must be None, a bool or 'hunting', got int 1$"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, root_model="fillet"), ParameterError, r"^root_model = 'fillet'"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, crack=gearsim.Crack(1e-3, tooth=30)), ParameterError, "tooth = 30"),
     (lambda: gearsim.design_tip_relief(PAPER, 20.0, shape="cubic"), ParameterError, r"^shape = 'cubic' is not one of"),

@@ -11,6 +11,7 @@ from ..errors import ParameterTypeError
 from .geometry import GearPair
 from .mesh import pair_stiffness
 from .modification import ReliefShape, ToothModification
+from .transmission_error import _span
 
 __all__ = ["design_tip_relief"]
 
@@ -40,8 +41,10 @@ def design_tip_relief(
        many shallow dents), a 21 x 21 grid over the neighbouring cells, then Nelder-Mead
        (scipy.optimize) within the same bounds from its best point; the best end wins.
 
-    Both stages use the same positions: one mesh period of ``points_per_mesh`` points, or a
-    pinion revolution when either gear has deviations (then the teeth differ). The objective,
+    Both stages use the same positions: those of :func:`~gearsim.static_transmission_error` with its
+    automatic span, one mesh period of ``points_per_mesh`` points for identical teeth, a
+    pinion (wheel) revolution when the pinion's (wheel's) teeth have deviations, the hunting
+    period lcm(Z1, Z2) when both have. The objective,
     max - min over the grid, is not smooth, so the optimum is a grid optimum; a finer grid
     moves it slightly (docs/real_gears.md §7.4).
 
@@ -83,7 +86,7 @@ def design_tip_relief(
     v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
     v.option("shape", shape)
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = pair.pinion.teeth if (pair.pinion.errors is not None or pair.wheel.errors is not None) else 1
+    periods = _span(pair, None)
     path = pair.contact_end - pair.contact_start
     k_min = float(pair_stiffness(pair, np.linspace(pair.contact_start, pair.contact_end, 201)).total.min())
     c_max = 3.0 * t / pair.pinion.base_radius / k_min

@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 
 __all__ = ["TransmissionError", "HarrisMap", "static_transmission_error", "harris_map"]
 
-Span = bool | Literal["hunting"]
+Span = bool | Literal["hunting"] | None
 
 def _xarray() -> Any:
     try:
@@ -58,8 +58,44 @@ def _periods(pair: GearPair, revolution: object) -> int:
     if isinstance(revolution, str):
         if revolution == "hunting":
             return math.lcm(pair.pinion.teeth, pair.wheel.teeth)
-        raise ParameterError(f"revolution = {revolution!r} is not one of False, True, 'hunting'")
-    raise ParameterTypeError(f"revolution must be a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
+        raise ParameterError(f"revolution = {revolution!r} is not one of None, False, True, 'hunting'")
+    raise ParameterTypeError(f"revolution must be None, a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
+
+
+def _repeat(pair: GearPair, pinion: bool, wheel: bool) -> int:
+    """Mesh periods after which a pair whose pinion teeth (wheel teeth) differ repeats: Z1,
+    Z2, or lcm(Z1, Z2) when both do."""
+    return math.lcm(pair.pinion.teeth if pinion else 1, pair.wheel.teeth if wheel else 1)
+
+
+def _span(pair: GearPair, revolution: object, crack: Crack | None = None, faults: tuple[Fault, ...] = ()) -> int:
+    """The mesh periods to ask the kernel for.
+
+    None (automatic): the period after which the inputs repeat, so that every faulty or
+    deviating tooth meets the mesh in every pairing that matters (docs/real_gears.md §7.1).
+    An explicit ``revolution`` whose record does not cover that period warns.
+    """
+    differs: dict[str, list[str]] = {"pinion": [], "wheel": []}
+    for gear in ("pinion", "wheel"):
+        if getattr(pair, gear).errors is not None:
+            differs[gear].append(f"the {gear}'s tooth errors")
+    for f in ((crack,) if crack is not None else ()) + faults:
+        differs[f.gear].append(f"the {type(f).__name__} on {f.gear} tooth {f.tooth}")
+    need = _repeat(pair, bool(differs["pinion"]), bool(differs["wheel"]))
+    if revolution is None:
+        return need
+    periods = _periods(pair, revolution)
+    # the kernel stretches a record with spalls, chips or broken teeth to their period (not
+    # one with only a crack or tooth errors), so the record it returns is this long
+    got = math.lcm(periods, _repeat(pair, *(any(f.gear == g for f in faults) for g in ("pinion", "wheel"))))
+    if got % need:
+        z1, z2 = pair.pinion.teeth, pair.wheel.teeth
+        name = {z1: "a pinion revolution", z2: "a wheel revolution"}.get(need, "the hunting period lcm(Z1, Z2)")
+        v.warn_validity([f"revolution = {revolution!r} covers {got} mesh period{'s' * (got > 1)}, but with "
+                         f"{' and '.join(differs['pinion'] + differs['wheel'])} the mesh repeats only after {need} "
+                         f"({name}): the result may miss a faulty or deviating tooth; leave revolution = None "
+                         f"(the default) for the {need} mesh periods"])
+    return periods
 
 
 def _modification(name: str, m: object) -> ToothModification | None:
@@ -102,7 +138,8 @@ class TransmissionError:
     force : float
         Mesh force F = T / r_b1 along the line of action (N).
     pair, points_per_mesh, revolution, crack, root_model
-        The inputs (``crack``: the one given as ``crack=`` or in ``faults``).
+        The inputs (``crack``: the one given as ``crack=`` or in ``faults``; ``revolution``
+        None when automatic: :attr:`mesh_periods` gives the span).
     faults : tuple of Spall, ChippedTooth, BrokenTooth
         The other faults.
     """
@@ -225,7 +262,7 @@ def static_transmission_error(
     *,
     points_per_mesh: int = 200,
     faults: Sequence[Crack | Fault] = (),
-    revolution: Span = False,
+    revolution: Span = None,
     root_model: RootModel = "block",
     crack: Crack | None = None,
 ) -> TransmissionError:
@@ -250,17 +287,20 @@ def static_transmission_error(
         and at most one :class:`~gearsim.Crack` (which then acts as ``crack=``; not both).
         A pair holding a faulty tooth carries with its slices: the intact face width at its
         separation e, a pit's width once the deflection passes e plus the pit's depth, nothing
-        outside a chip's window or for a broken tooth. The record then spans at least the
-        faults' period (as :func:`~gearsim.mesh_stiffness`): the least common multiple of it
-        and the span ``revolution`` asks for. Where no pair can carry, ``te`` is NaN and a
-        :class:`~gearsim.errors.ValidityWarning` says at how many positions.
-    revolution : bool or "hunting", default False
-        False: one mesh period from pinion angle 0 (pinion tooth 0 and wheel tooth 0
-        entering, the pair behind them leaving), enough for identical teeth. True: one pinion
-        revolution, Z1 mesh periods, needed when the teeth differ (deviations, runout, a
-        crack on the pinion). "hunting": lcm(Z1, Z2) mesh periods, after which the same
-        teeth meet again, needed for every pairing of wheel teeth (wheel deviations or a
-        wheel crack; wheel runout repeats only then).
+        outside a chip's window or for a broken tooth. Where no pair can carry, ``te`` is NaN
+        and a :class:`~gearsim.errors.ValidityWarning` says at how many positions.
+    revolution : None, bool or "hunting", default None
+        The span of the record, from pinion angle 0 (pinion tooth 0 and wheel tooth 0
+        entering, the pair behind them leaving). None (automatic): the period after which
+        the mesh repeats, so that every faulty or deviating tooth meets the mesh with every
+        tooth it can: one mesh period when the teeth of both gears are identical; Z1 mesh
+        periods (a pinion revolution) when only the pinion's teeth differ (tooth errors, a
+        crack or fault on the pinion); Z2 (a wheel revolution) when only the wheel's do;
+        lcm(Z1, Z2) (the hunting period) when both do. Explicit: False, one mesh period; True,
+        a pinion revolution; "hunting", lcm(Z1, Z2). With spalls, chipped or broken teeth
+        the kernel stretches an explicit span to the least common multiple of it and their
+        period (as :func:`~gearsim.mesh_stiffness`); a record that still does not cover the
+        automatic period (a crack or tooth errors with False, wheel errors with True) warns.
     root_model : {"block", "tian"}
         Tooth root model of the stiffness (see :mod:`gearsim.stiffness.mesh`).
     crack : Crack, optional
@@ -276,18 +316,15 @@ def static_transmission_error(
         A torque below 0 or not finite, a grid out of range, a fault on a tooth the gear does
         not have or off the active flank, a relief longer than the path of contact.
     gearsim.errors.ParameterTypeError
-        ``faults`` not a list or tuple of gearsim faults.
+        ``faults`` not a list or tuple of gearsim faults, ``revolution`` not None, a bool or
+        "hunting".
 
     Warns
     -----
     gearsim.errors.ValidityWarning
         Where no tooth pair is in contact (a broken tooth, a deep chip): the transmission
-        error is undefined there.
-
-    Warns
-    -----
-    gearsim.errors.ValidityWarning
-        A torque that loads the teeth with more than 1e7 N/m of face width (5 times what
+        error is undefined there. An explicit ``revolution`` whose record is shorter than
+        the period the faults and tooth errors need (it may miss them). A torque that loads the teeth with more than 1e7 N/m of face width (5 times what
         hardened steel carries): most likely a torque in N mm (20000 for 20 N m).
 
     Examples
@@ -305,11 +342,14 @@ def static_transmission_error(
     >>> chipped = gearsim.static_transmission_error(pair, 20.0, faults=[gearsim.ChippedTooth(0.5e-3)])
     >>> chipped.mesh_periods, round(chipped.max * 1e6, 3)  # a pinion revolution; um
     (25, 3.489)
+    >>> cracked = gearsim.static_transmission_error(pair, 20.0, crack=gearsim.Crack(1e-3, tooth=12))
+    >>> cracked.mesh_periods, round(cracked.peak_to_peak * 1e6, 3)  # the cracked tooth's revolution; um
+    (25, 1.757)
     """
     crack, others = _check_common(pair, crack, root_model, faults)
     t = v.number("torque", torque)
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = _periods(pair, revolution)
+    periods = _span(pair, revolution, crack, others)
     v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
     out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack, list(others))
     v.warn_validity(out.pop("warnings"))
@@ -332,7 +372,8 @@ class HarrisMap:
     modifications : tuple of ToothModification or None
         Each applied to both gears in place of their own (None: unmodified).
     pair, points_per_mesh, revolution, root_model, crack, faults
-        The inputs (``crack``: the one in ``faults``; ``faults``: the others).
+        The inputs (``crack``: the one in ``faults``; ``faults``: the others; ``revolution``
+        None when automatic).
     """
 
     torque: np.ndarray
@@ -403,7 +444,7 @@ def harris_map(
     modifications: Sequence[ToothModification | None],
     *,
     points_per_mesh: int = 200,
-    revolution: Span = False,
+    revolution: Span = None,
     root_model: RootModel = "block",
     faults: Sequence[Crack | Fault] = (),
 ) -> HarrisMap:
@@ -419,8 +460,9 @@ def harris_map(
     modifications : sequence of ToothModification or None
         Each applied to both gears (None: unmodified teeth).
     points_per_mesh, revolution, root_model, faults
-        As for :func:`static_transmission_error` (a crack goes in ``faults``); positions
-        where a fault leaves no pair carrying are skipped, as there.
+        As for :func:`static_transmission_error` (a crack goes in ``faults``): by default
+        the record spans the period the faults and the pair's tooth errors need, and
+        positions where a fault leaves no pair carrying are skipped, as there.
 
     Returns
     -------
@@ -436,7 +478,8 @@ def harris_map(
     -----
     gearsim.errors.ValidityWarning
         The largest torque loads the teeth with more than 1e7 N/m of face width (a torque in
-        N mm?), as for :func:`static_transmission_error`.
+        N mm?), or an explicit ``revolution`` is shorter than the period the faults and tooth
+        errors need, as for :func:`static_transmission_error`.
 
     Examples
     --------
@@ -459,7 +502,7 @@ def harris_map(
                                  f"got {type(modifications).__name__}")
     mods = tuple(_modification(f"modifications[{i}]", m) for i, m in enumerate(modifications))
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = _periods(pair, revolution)
+    periods = _span(pair, revolution, crack, others)
     if t.size and np.all(np.isfinite(t)):
         v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "max(torques)", float(t.max())))
     out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model,
