@@ -5,8 +5,8 @@ Times, on the paper gear set (``gearsim.GearPair.paper()``, 20 N m, block root):
 * ``static_transmission_error`` over one pinion revolution, 25 x 200 positions, unmodified
   and with 3 um of long linear tip relief on both gears (target: under 10 ms, issue 11);
 * one mesh period, 200 positions;
-* ``design_tip_relief`` (linear), whose 51 x 51 grid and Nelder-Mead runs solve about
-  4000 LSTEs (reported, no target).
+* ``design_tip_relief`` (linear), whose 51 x 17 grid (lengths up to the long relief), fine
+  grids and Nelder-Mead runs solve about 3000 LSTEs (reported, no target).
 
 gearsim runs single-threaded (``RAYON_NUM_THREADS=1``, set before anything is imported). It
 prints the median times, the targets and the p-p/mean of each case. It reports; it never

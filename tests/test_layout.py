@@ -22,7 +22,7 @@ PACKAGE = Path(gearsim.__file__).parent
 # Layer of each top-level module or subpackage: a module may import only from its own layer
 # (within its own subpackage, or among the base modules) or from a lower one. The plotting
 # module draws only: it imports the result classes for type checking and nothing at run time.
-BASE = ("_core", "errors", "_validate", "_npz", "_memory")
+BASE = ("_core", "errors", "_validate", "_npz", "_memory", "_progress")
 LAYERS = {
     **dict.fromkeys(BASE, 0),
     "stiffness": 1, "signal": 1,

@@ -3,11 +3,14 @@ loaded static transmission error at a torque (docs/real_gears.md §7.4)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import _core
 from .. import _validate as v
-from ..errors import ParameterTypeError
+from .._progress import bar as _bar
+from ..errors import ParameterError, ParameterTypeError
 from .geometry import GearPair
 from .mesh import pair_stiffness
 from .modification import ReliefShape, ToothModification
@@ -20,6 +23,39 @@ __all__ = ["design_tip_relief"]
 _GRID = 51
 # Nelder-Mead runs from this many of the best grid points
 _STARTS = 4
+# each of them evaluates at most this many reliefs
+_MAXFEV = 400
+# a progress bar appears once a search has run this long (s)
+_PROGRESS_DELAY = 1.0
+
+
+def _bounds(pair: GearPair, max_length: object, max_relief: object) -> tuple[float, float | None]:
+    """The largest relief length (m; default the long relief (eps_alpha - 1) p_b) and amount
+    (m, or None: no cap) the search may return."""
+    path = pair.contact_end - pair.contact_start
+    if max_length is None:
+        length = (pair.contact_ratio - 1.0) * pair.base_pitch
+    else:
+        length = v.number("max_length", max_length)
+        if not 0.0 < length <= path:
+            raise ParameterError(f"max_length = {length} is out of range: a length 0 < max_length <= g_alpha = {path:.6g} m "
+                                 "(the path of contact of this pair, along the line of action)")
+    if max_relief is None:
+        return length, None
+    amount = v.positive("max_relief", max_relief, "m")
+    module = pair.pinion.module
+    # the threshold of the kernel's warning on a ToothModification amount
+    if amount > 0.05 * module:
+        v.warn_validity([(f"max_relief = {amount} m is more than 5 % of the module ({module} m): relief amounts are "
+                          "micrometres (1e-6 m); was it given in mm?")])
+    return length, amount
+
+
+def _unique(points: np.ndarray) -> np.ndarray:
+    """The rows of ``points`` once each, in the order of their first occurrence (so the first
+    best of a tie is the one the full list would give): clipping at a bound repeats them."""
+    _, first = np.unique(points, axis=0, return_index=True)
+    return points[np.sort(first)]
 
 
 def design_tip_relief(
@@ -28,25 +64,31 @@ def design_tip_relief(
     *,
     shape: ReliefShape = "linear",
     points_per_mesh: int = 200,
+    max_length: float | None = None,
+    max_relief: float | None = None,
+    progress: bool = True,
 ) -> ToothModification:
     """The tip relief, the same on both gears, that minimises the peak-to-peak LSTE at a torque.
 
     The search is over the amount C_a and the length L_a (Harris 1958: relief sized for one
-    load flattens the transmission error there):
+    load flattens the transmission error there), C_a in [0, C_max], C_max = 3 F / k_min or
+    ``max_relief`` if smaller, and L_a in [0.1 g_alpha, ``max_length``], with F = T / r_b1,
+    k_min the smallest single-pair stiffness along the path of contact and g_alpha the path
+    of contact:
 
-    1. a grid of 51 x 51 values, C_a in [0, 3 F / k_min] and L_a in [0.1, 1] g_alpha, with
-       F = T / r_b1, k_min the smallest single-pair stiffness along the path of contact and
-       g_alpha the path of contact (steps of 2 % of the C_a range and 1.8 % of g_alpha);
+    1. a grid of 51 values of C_a (steps of 2 % of C_max) by the lengths 0.1 g_alpha,
+       0.118 g_alpha, ... (steps of 1.8 % of g_alpha) up to ``max_length``, and
+       ``max_length`` itself;
     2. from each of the four best grid points more than two steps apart (the objective has
        many shallow dents), a 21 x 21 grid over the neighbouring cells, then Nelder-Mead
        (scipy.optimize) within the same bounds from its best point; the best end wins.
 
-    Both stages use the same positions: those of :func:`~gearsim.static_transmission_error` with its
-    automatic span, one mesh period of ``points_per_mesh`` points for identical teeth, a
-    pinion (wheel) revolution when the pinion's (wheel's) teeth have deviations, the hunting
-    period lcm(Z1, Z2) when both have. The objective,
-    max - min over the grid, is not smooth, so the optimum is a grid optimum; a finer grid
-    moves it slightly (docs/real_gears.md §7.4).
+    Both stages use the same positions: those of :func:`~gearsim.static_transmission_error`
+    with its automatic span, one mesh period of ``points_per_mesh`` points for identical
+    teeth, a pinion (wheel) revolution when the pinion's (wheel's) teeth have deviations, the
+    hunting period lcm(Z1, Z2) when both have. The objective, max - min over the grid, is
+    not smooth, so the optimum is a grid optimum; a finer grid moves it slightly
+    (docs/real_gears.md §7.4).
 
     Parameters
     ----------
@@ -58,11 +100,41 @@ def design_tip_relief(
         Design pinion torque (N m), finite and > 0.
     shape : {"linear", "parabolic"}
     points_per_mesh : int, default 200
+    max_length : float, optional
+        Longest relief the search may return (m, along the line of action), 0 < max_length
+        <= g_alpha. Default: the long relief (eps_alpha - 1) p_b, which ends at the highest
+        (pinion) or lowest (wheel) point of single-tooth contact. A longer relief reaches
+        into single contact, where one pair carries the whole load: it flattens the LSTE at
+        the design torque a little more (at high torque the unbounded optimum runs far into
+        single contact) at the price of a shorter loaded profile, a larger transmission error
+        away from the design torque and more material removed, which designers do not accept.
+        Pass ``pair.contact_end - pair.contact_start`` for the unbounded search. Below
+        0.1 g_alpha only ``max_length`` itself is tried.
+    max_relief : float, optional
+        Largest relief amount C_a (m), > 0; warns above 5 % of the module (mm given for m?).
+        Default 3 F / k_min, three times the single-pair deflection at the softest point.
+    progress : bool, default True
+        Show a tqdm bar (on a terminal, when tqdm is installed) counting the reliefs solved,
+        once the search has run for a second.
 
     Returns
     -------
     ToothModification
         Tip relief only (no root relief), for both gears.
+
+    Raises
+    ------
+    gearsim.errors.ParameterError
+        A torque not finite and > 0, ``max_length`` or ``max_relief`` out of range, a bad
+        ``shape`` or grid.
+    gearsim.errors.ParameterTypeError
+        A parameter of the wrong type (``progress`` not a bool).
+
+    Warns
+    -----
+    gearsim.errors.ValidityWarning
+        A torque in N mm (see :func:`static_transmission_error`), ``max_relief`` above 5 % of
+        the module.
 
     Examples
     --------
@@ -74,6 +146,9 @@ def design_tip_relief(
     >>> h = gearsim.harris_map(pair, [20.0], [m])
     >>> bool(h.peak_to_peak[0, 0] < 0.25e-6)
     True
+    >>> m = gearsim.design_tip_relief(pair, 20.0, max_length=2e-3, max_relief=3e-6)
+    >>> round(m.tip_relief * 1e6, 2), round(m.tip_relief_length * 1e3, 2)  # um, mm: both capped
+    (3.0, 2.0)
     """
     try:
         from scipy.optimize import minimize
@@ -86,44 +161,70 @@ def design_tip_relief(
     v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
     v.option("shape", shape)
     n = v.count("points_per_mesh", points_per_mesh)
+    length, amount = _bounds(pair, max_length, max_relief)
+    if not isinstance(progress, bool):
+        raise ParameterTypeError(f"progress must be a bool, got {type(progress).__name__} {progress!r}")
     periods = _span(pair, None)
     path = pair.contact_end - pair.contact_start
     k_min = float(pair_stiffness(pair, np.linspace(pair.contact_start, pair.contact_end, 201)).total.min())
     c_max = 3.0 * t / pair.pinion.base_radius / k_min
+    if amount is not None:
+        c_max = min(c_max, amount)
 
     def peak_to_peak(mods: list[ToothModification]) -> np.ndarray:
-        return _core.transmission_error_map(pair.pinion, pair.wheel, [t], mods, n, periods, "block")["peak_to_peak"][:, 0]
+        out = _core.transmission_error_map(pair.pinion, pair.wheel, [t], mods, n, periods, "block")["peak_to_peak"][:, 0]
+        bar.update(len(mods))
+        return out
 
     # x = (C_a / c_max, L_a / g_alpha): both of order 1 for the simplex
     def relief(x: np.ndarray) -> ToothModification:
         return ToothModification(tip_relief=float(x[0]) * c_max, tip_relief_length=float(x[1]) * path, shape=shape)
 
+    top = length / path
+    lo, hi = np.array([0.0, min(0.1, top)]), np.array([1.0, top])
     amounts, lengths = np.linspace(0.0, 1.0, _GRID), np.linspace(0.1, 1.0, _GRID)
-    grid = np.array([(a, b) for a in amounts for b in lengths])
-    ptp = peak_to_peak([relief(x) for x in grid])
     step = np.array([amounts[1], lengths[1] - lengths[0]])
-    # The objective is jagged (each grid position that changes its active pair set makes a
-    # kink), so Nelder-Mead stops in the first dent it finds: start it from the best grid
-    # points that are more than two steps apart, and keep the best end.
-    starts: list[np.ndarray] = []
-    for i in np.argsort(ptp, kind="stable"):
-        if all(np.any(np.abs(grid[i] - s0) > 2.0 * step) for s0 in starts):
-            starts.append(grid[i])
-        if len(starts) == _STARTS:
-            break
-    best_x, best_f = grid[int(np.argmin(ptp))], float(ptp.min())
-    lo, hi = np.array([0.0, 0.1]), np.array([1.0, 1.0])
+    # the grid lines of the unbounded search up to the cap, and the cap itself (at high load
+    # the best relief runs into it)
+    lengths = lengths[lengths <= top * (1.0 + 1e-12)]
+    if lengths.size == 0 or not math.isclose(lengths[-1], top, rel_tol=1e-12):
+        lengths = np.append(lengths, top)
+    grid = np.array([(a, b) for a in amounts for b in lengths])
     local = np.linspace(-1.0, 1.0, 21)
-    for x0 in starts:
-        # a finer grid over the neighbouring cells finds the deepest dent near the start,
-        # then a simplex of a tenth of a cell polishes it
-        fine = np.clip([x0 + step * (a, b) for a in local for b in local], lo, hi)
-        x1 = fine[int(np.argmin(peak_to_peak([relief(x) for x in fine])))]
-        simplex = np.clip([x1, x1 + (0.1 * step[0], 0.0), x1 + (0.0, 0.1 * step[1])], lo, hi)
-        result = minimize(lambda x: float(peak_to_peak([relief(x)])[0]), x1, method="Nelder-Mead",
-                          bounds=list(zip(lo, hi)),
-                          options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-14, "maxfev": 400})
-        if result.fun < best_f:
-            best_x, best_f = result.x, float(result.fun)
-    x = best_x
-    return relief(np.clip(x, [0.0, 0.1], [1.0, 1.0]))
+    bar = _bar(progress, grid.shape[0] + _STARTS * (local.size ** 2 + _MAXFEV), desc="gearsim design_tip_relief",
+               unit="relief", delay=_PROGRESS_DELAY)
+    try:
+        ptp = peak_to_peak([relief(x) for x in grid])
+        # The objective is jagged (each grid position that changes its active pair set makes a
+        # kink), so Nelder-Mead stops in the first dent it finds: start it from the best grid
+        # points that are more than two steps apart, and keep the best end.
+        starts: list[np.ndarray] = []
+        for i in np.argsort(ptp, kind="stable"):
+            if all(np.any(np.abs(grid[i] - s0) > 2.0 * step) for s0 in starts):
+                starts.append(grid[i])
+            if len(starts) == _STARTS:
+                break
+        best_x, best_f = grid[int(np.argmin(ptp))], float(ptp.min())
+        free = hi > lo  # the length is fixed when max_length is below 0.1 g_alpha
+        for x0 in starts:
+            # a finer grid over the neighbouring cells finds the deepest dent near the start,
+            # then a simplex of a tenth of a cell polishes it
+            fine = _unique(np.clip([x0 + step * (a, b) for a in local for b in local], lo, hi))
+            bar.update(local.size ** 2 - fine.shape[0])
+            x1 = fine[int(np.argmin(peak_to_peak([relief(x) for x in fine])))]
+
+            def at(z: np.ndarray, x1: np.ndarray = x1) -> np.ndarray:
+                x = x1.copy()
+                x[free] = z
+                return x
+
+            simplex = np.clip([x1, x1 + (0.1 * step[0], 0.0), x1 + (0.0, 0.1 * step[1])], lo, hi)[: free.sum() + 1, free]
+            result = minimize(lambda z: float(peak_to_peak([relief(at(z))])[0]), x1[free], method="Nelder-Mead",
+                              bounds=list(zip(lo[free], hi[free])),
+                              options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-14, "maxfev": _MAXFEV})
+            bar.update(max(_MAXFEV - result.nfev, 0))
+            if result.fun < best_f:
+                best_x, best_f = at(result.x), float(result.fun)
+    finally:
+        bar.close()
+    return relief(np.clip(best_x, lo, hi))

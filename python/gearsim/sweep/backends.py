@@ -8,11 +8,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-
+from .._progress import bar as _bar
 from ..dynamics.batch import _run
 from ..features import Features, measure
-
 from .cases import _Case
+
 
 @dataclass(frozen=True)
 class _BatchJob:
@@ -48,22 +48,8 @@ def _run_batch(job: _BatchJob) -> list[dict[str, Any]]:
 
 
 def _progress(enabled: bool, total: int, initial: int) -> Any:
-    """A tqdm bar when tqdm is installed (shown on a terminal only), else a stand-in."""
-
-    class _Silent:
-        def update(self, n: int) -> None:
-            pass
-
-        def close(self) -> None:
-            pass
-
-    if not enabled:
-        return _Silent()
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return _Silent()
-    return tqdm(total=total, initial=initial, unit="case", desc="gearsim sweep", disable=None)
+    """A tqdm bar counting cases when tqdm is installed (shown on a terminal only), else a stand-in."""
+    return _bar(enabled, total, initial=initial, desc="gearsim sweep", unit="case")
 
 
 def _in_kernel() -> bool:
