@@ -91,9 +91,9 @@ def test_kernel_failures_name_the_case_and_keep_their_class():
     with pytest.raises(SolverError, match=r"^case 1: step limit") as info:
         gearsim.simulate_many([CASES[0], dict(system=PAPER, duration=0.01, max_steps=50)])
     assert 0 < info.value.time < 0.01
-    # a crack through the whole tooth: only the kernel's geometry knows
-    with pytest.raises(ParameterError, match=r"^case 0: crack depth = 0.02 is out of range"):
-        gearsim.simulate_many([dict(system=PAPER, duration=0.01, crack=gearsim.Crack(20e-3))])
+    # a crack through the whole tooth: its geometry, resolved before any case runs, knows
+    with pytest.raises(ParameterError, match=r"^case 1: crack depth = 0.02 is out of range"):
+        gearsim.simulate_many([CASES[0], dict(system=PAPER, duration=0.01, crack=gearsim.Crack(20e-3))])
     assert issubclass(GeometryError, ParameterError)
 
 

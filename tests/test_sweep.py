@@ -176,11 +176,11 @@ def test_bad_grids_are_named_before_anything_runs(tmp_path):
 
 def test_a_failing_case_is_named_and_the_others_are_kept(tmp_path):
     store = tmp_path / "s"
-    # case 1's crack runs through the tooth (only the kernel's geometry sees it); case 3's
-    # integrator runs out of steps
-    cases = [{"crack_depth": d, "duration": 0.03} for d in (0.0, 20e-3, 1e-3)] + [{"duration": 0.03, "max_steps": 50}]
-    with pytest.raises(SweepError, match=r"^case 1 \(crack_depth=0.02, duration=0.03\) failed: ParameterError: crack "
-                                         r"depth = 0.02 is out of range.*2 of 4 cases failed") as info:
+    # the integrators of cases 1 and 3 run out of steps, which only running them shows
+    cases = [{"crack_depth": d, "duration": 0.03} for d in (0.0, 2e-3, 1e-3)] + [{"duration": 0.03, "max_steps": 50}]
+    cases[1]["max_steps"] = 40
+    with pytest.raises(SweepError, match=r"^case 1 \(crack_depth=0.002, duration=0.03, max_steps=40\) failed: SolverError: "
+                                         r"step limit.*2 of 4 cases failed") as info:
         gearsim.sweep(BASE, cases, store=store, batch_size=2)
     e = info.value
     assert isinstance(e, ValueError) and e.case == 1 and e.parameters == cases[1]
@@ -188,11 +188,27 @@ def test_a_failing_case_is_named_and_the_others_are_kept(tmp_path):
     assert e.result.case.values.tolist() == [0, 2]
     assert len(json.loads((store / "manifest.json").read_text())) == 2
     # fixed, the sweep runs only the two cases that failed
-    cases[1]["crack_depth"], cases[3]["max_steps"] = 2e-3, 10_000_000
+    cases[1]["max_steps"] = cases[3]["max_steps"] = 10_000_000
     ran: list[int] = []
     ds = gearsim.sweep(BASE, cases, store=store, batch_size=2, map=counting_map(ran))
     assert ran == [1, 3] and ds.cracked.values.tolist() == [False, True, True, False]
     xr.testing.assert_identical(ds.sel(case=[0, 2]), e.result.assign_coords(max_steps=ds.max_steps.sel(case=[0, 2])))
+
+
+@pytest.mark.parametrize("grid, message", [
+    # a crack depth in mm: the crack would run through the tooth, which its geometry shows
+    ({"crack_depth": [0.0, 1e-3, 2.0], "duration": 0.03},
+     r"^case 2 \(crack_depth=2\.0, duration=0\.03\): crack_depth = 2\.0 is out of range: < 5\.16\d*e-3 m \(the crack would "
+     r"run through the tooth"),
+    ([{"duration": 0.03}, {"fault": "chipped_tooth", "chip_height": 1.0, "fault_gear": "wheel", "duration": 0.03}],
+     r"^case 1 \(fault='chipped_tooth', chip_height=1\.0, fault_gear='wheel', duration=0\.03\): chip_height = 1\.0 is out of "
+     r"range: 0 < height < "),
+])
+def test_every_case_is_checked_before_any_runs(tmp_path, grid, message):
+    ran: list[int] = []
+    with pytest.raises(ParameterError, match=message):
+        gearsim.sweep(BASE, grid, store=tmp_path / "s", map=counting_map(ran), progress=False)
+    assert ran == [] and not (tmp_path / "s").exists()
 
 
 def test_kept_signals_are_the_measured_records():

@@ -242,10 +242,20 @@ def test_fault_keys_resolve_into_the_faults_simulate_takes():
     ({"fault": "broken_tooth", "chip_height": 1e-3}, ParameterError, r"chip_height = 0\.001 does not apply"),
     ({"spall_depth": 1e-5}, ParameterError, r"spall_depth = 1e-05 does not apply to this case: fault = 'none'"),
     ({"fault_tooth": 2}, ParameterError, r"fault_tooth = 2 does not apply"),
-    ({"fault": "broken_tooth", "fault_tooth": 25}, ParameterError, r"tooth = 25 .*< 25"),
-    ({"fault": "chipped_tooth", "chip_height": 5e-3}, ParameterError, r"ChippedTooth height = 0\.005 .*BrokenTooth"),
+    ({"fault": "broken_tooth", "fault_tooth": 25}, ParameterError, r"^fault_tooth = 25 is out of range: 0 <= fault_tooth < 25"),
+    ({"fault": "chipped_tooth", "chip_height": 5e-3}, ParameterError, r"^chip_height = 0\.005 .*BrokenTooth"),
     ({"fault": "broken_tooth", "fault_gear": "shaft"}, ParameterError, r"fault_gear = 'shaft' is not one of"),
-    ({"fault": "chipped_tooth", "chip_height": "1"}, ParameterTypeError, r"ChippedTooth height must be a real number"),
+    ({"fault": "chipped_tooth", "chip_height": "1"}, ParameterTypeError, r"^chip_height must be a real number"),
+    # a spall in mm, checked on the pair when the case is resolved
+    ({"fault": "spall", "spall_position": 7.5, "spall_length": 1e-3, "spall_width": 5e-3, "spall_depth": 2e-5},
+     ParameterError, r"^spall_position = 7\.5 is out of range: on the path of contact"),
+    ({"fault": "spall", "spall_position": 7.5e-3, "spall_length": 1e-3, "spall_width": 5.0, "spall_depth": 2e-5},
+     ParameterError, r"^spall_width = 5\.0 is out of range: 0 < width <= 0\.02 m"),
+    ({"crack_depth": 2.0}, ParameterError,
+     r"^crack_depth = 2\.0 is out of range: < 5\.16\d*e-3 m \(the crack would run through the tooth: q1max = .* at this angle\)$"),
+    ({"crack_depth": 1e-3, "crack_tooth": 40}, ParameterError, r"^crack_tooth = 40 is out of range: 0 <= crack_tooth < 25"),
+    ({"crack_depth": 1e-3, "crack_angle": 2.0}, ParameterError, r"^crack_angle = 2\.0 is out of range: 0 < angle < pi/2"),
+    ({"crack_depth": 1e-3, "crack_gear": "shaft"}, ParameterError, r"^crack_gear = 'shaft' is not one of 'pinion', 'wheel'"),
 ])
 def test_bad_fault_keys_are_named(params, error, message):
     with pytest.raises(error, match=message):

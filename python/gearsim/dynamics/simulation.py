@@ -253,6 +253,10 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         # potential-energy TVMS has a crack model, a spall needs the per-pair contact; the
         # system's warnings were given when it was built
         _core.check_system(system, system.pair.pinion, system.pair.wheel, crack, list(others))
+    if crack is not None:
+        # its depth against the tooth (a ligament must remain): the kernel would find it only
+        # when it builds the stiffness, after the other cases of a batch had run
+        crack.resolve(system.pair, system.root_model)
     duration = v.positive("duration", duration, "s")
     fs = v.positive("fs", fs, "Hz")
     if speed is not None and not isinstance(speed, SpeedProfile):

@@ -45,6 +45,12 @@ _FAULTS = {"none": {}, "spall": {"spall_position": "position", "spall_length": "
                                  "spall_depth": "depth"},
            "chipped_tooth": {"chip_height": "height"}, "broken_tooth": {}}
 _FAULT = ("fault", "fault_tooth", "fault_gear") + tuple(n for sizes in _FAULTS.values() for n in sizes)
+#: The kernel's names in the messages of a crack's and a fault's checks -> the case's names.
+_CRACK_NAMES = {"crack depth": "crack_depth", "crack angle": "crack_angle", "gear": "crack_gear",
+                "measured_from": "crack_measured_from"}
+_FAULT_NAMES = {"Spall position": "spall_position", "Spall length": "spall_length", "Spall width": "spall_width",
+                "Spall depth": "spall_depth", "ChippedTooth height": "chip_height", "tooth": "fault_tooth",
+                "gear": "fault_gear"}
 #: Every name a sweep case may set.
 PARAMETERS = (_SYSTEM + ("pinion_rpm",) + _ERRORS + tuple(_RELIEF) + tuple(_CRACK) + _FAULT + _SPEED + _SIMULATE
               + tuple(_MEASURE))
@@ -204,8 +210,20 @@ def _with_teeth(system: System, params: dict[str, Any]) -> System:
     return system.replace(pair=GearPair(*(replace(g, **c) for g, c in zip(gears, changes))))
 
 
-def _fault(params: dict[str, Any]) -> tuple[Any, ...]:
-    """The case's fault besides the crack, as ``faults=`` of :func:`simulate` takes it."""
+def _crack(params: dict[str, Any], system: System) -> Crack:
+    """The case's crack, checked on its tooth here (a depth that leaves no ligament, such as
+    2.0 for 2 mm, would otherwise fail only when its case runs, after others have)."""
+    with v.named({**_CRACK_NAMES, "tooth": "crack_tooth"}):
+        crack = Crack(**{_CRACK[k]: x for k, x in params.items() if k in _CRACK})
+        crack.check_tooth(system.pair)
+    with v.named(_CRACK_NAMES):  # not "tooth": the depth's message says the crack would run through it
+        crack.resolve(system.pair, system.root_model)
+    return crack
+
+
+def _fault(params: dict[str, Any], pair: GearPair) -> tuple[Any, ...]:
+    """The case's fault besides the crack, as ``faults=`` of :func:`simulate` takes it, checked
+    on the pair."""
     kind = params.get("fault", "none")
     v.choice("fault", kind, tuple(_FAULTS))
     sizes = _FAULTS[kind]
@@ -219,8 +237,10 @@ def _fault(params: dict[str, Any]) -> tuple[Any, ...]:
         raise ParameterError(f"fault = {kind!r} needs {', '.join(missing)} (m)")
     cls = {"spall": Spall, "chipped_tooth": ChippedTooth, "broken_tooth": BrokenTooth}[kind]
     where = {"tooth": params.get("fault_tooth", 0), "gear": params.get("fault_gear", "pinion")}
-    with v.named({"tooth": "fault_tooth", "gear": "fault_gear"}):
-        return (cls(**{field: params[n] for n, field in sizes.items()}, **where),)
+    with v.named(_FAULT_NAMES):
+        fault = cls(**{field: params[n] for n, field in sizes.items()}, **where)
+        fault.check_on(pair)
+    return (fault,)
 
 
 def _resolve(base: System, index: int, params: dict[str, Any], features: Features, keep_signals: bool) -> _Case:
@@ -237,8 +257,8 @@ def _resolve(base: System, index: int, params: dict[str, Any], features: Feature
     crack = None
     depth = params.get("crack_depth", 0.0)
     if v.real("crack_depth", depth, "a crack length >= 0 (m)") != 0:
-        crack = Crack(**{_CRACK[k]: x for k, x in params.items() if k in _CRACK})
-    faults = _fault(params)
+        crack = _crack(params, system)
+    faults = _fault(params, system.pair)
     sim = {k: params[k] for k in _SIMULATE if k in params}
     sim.setdefault("duration", _SIM_DEFAULTS["duration"])
     if isinstance(sim.get("outputs"), str):  # a case's value is a scalar: names separated by commas

@@ -144,10 +144,12 @@ def sweep(
     ------
     gearsim.errors.ParameterError, ParameterTypeError
         Before anything runs: an empty grid, an unknown parameter or an invalid value, the
-        message naming the case and its parameters.
+        message naming the case index, its parameters and the key at fault. Every case is
+        resolved first, with its crack and fault checked on its gears (a ``crack_depth`` of
+        2.0 for 2 mm runs through the tooth), so a bad last case stops the sweep at once.
     gearsim.errors.SweepError
-        After every other case has finished (and been stored): the kernel or the integrator
-        failed on some cases; ``.result`` holds the finished ones.
+        After every other case has finished (and been stored): the integrator failed on
+        some cases (a step limit, a NaN); ``.result`` holds the finished ones.
 
     Examples
     --------
