@@ -55,7 +55,7 @@ def _simulate(args: argparse.Namespace) -> None:
     if "duration" not in cfg.simulate:
         raise ConfigError(f"{cfg.source}: missing key [simulate] duration (s)")
     try:
-        r = simulate(cfg.system, crack=cfg.crack, **cfg.simulate)
+        r = simulate(cfg.system, crack=cfg.crack, faults=cfg.faults, speed=cfg.speed, **cfg.simulate)
     except (ParameterError, ParameterTypeError, MemoryLimitError) as e:  # a run the file asks for that cannot be done
         raise ConfigError(f"{cfg.source}: [simulate] {e}") from None
     path = r.save(args.out)
@@ -70,7 +70,7 @@ def _stiffness(args: argparse.Namespace) -> None:
 
     cfg = load_config(args.config)
     try:
-        k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, **cfg.stiffness)
+        k = mesh_stiffness(cfg.system.pair, crack=cfg.crack, faults=cfg.faults, **cfg.stiffness)
     except (ParameterError, ParameterTypeError) as e:
         raise ConfigError(f"{cfg.source}: [stiffness] {e}") from None
     out = k.save(args.out)
