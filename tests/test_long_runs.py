@@ -198,3 +198,66 @@ def test_hasattr_tells_whether_a_record_holds_a_signal():
         r.x_p
     full = gearsim.simulate(PAPER, duration=0.005)
     assert hasattr(full, "x_p") and hasattr(full, "states")
+
+
+# ---- the memory available, and large records that fit ----------------------------------------
+
+GIB = 1024**3
+# 300 s of every signal at 20 kHz: 6e6 samples of 232 bytes, 1.296 GiB, under the 2 GiB limit
+LONG = dict(system=PAPER, duration=300.0)
+
+
+@pytest.fixture
+def no_run(monkeypatch):
+    """Nothing may start: every check runs before the kernel allocates the record."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("the kernel was called")
+
+    monkeypatch.setattr(_core, "simulate", refuse)
+    monkeypatch.setattr(_core, "simulate_many", refuse)
+    return monkeypatch
+
+
+def test_a_record_larger_than_the_memory_available_is_refused_before_anything_runs(no_run):
+    no_run.setattr(gearsim._memory, "available_memory", lambda: 1.0 * GIB)
+    with pytest.raises(MemoryLimitError, match=r"^this simulation \(6000000 samples of 28 signals\) would need 1\.296 GiB, "
+                       r"more than the 1\.000 GiB of memory available now: shorten the duration, lower fs .*outputs="):
+        gearsim.simulate(**LONG)
+    with pytest.raises(MemoryLimitError, match=r"^case 1: this simulation \(6000000 samples"):
+        gearsim.simulate_many([dict(system=PAPER, duration=0.01), LONG])
+    with pytest.raises(MemoryLimitError, match=r"^case 1 \(duration=300\.0\): this simulation"):
+        gearsim.sweep(PAPER, [{"duration": 0.03}, {"duration": 300.0}], features=gearsim.Features(indicators=("rms",)))
+    _prepare(**LONG, outputs="y_p_acc")  # one signal, 16 bytes a sample: 0.09 GiB fits
+
+
+def test_a_record_above_half_the_limit_warns_with_its_size(no_run):
+    from gearsim.errors import ValidityWarning
+
+    no_run.setattr(gearsim._memory, "available_memory", lambda: 64.0 * GIB)
+    with pytest.warns(ValidityWarning, match=r"^this simulation \(6000000 samples of 28 signals\) will need 1\.296 GiB, more "
+                      r"than half the memory limit \(2\.000 GiB\): shorten the duration, lower fs .*outputs=") as w:
+        with pytest.raises(AssertionError, match="the kernel was called"):
+            gearsim.simulate(**LONG)
+    assert w[0].filename == __file__  # at the line that asked for it
+    # below half the limit, with the limit raised, or the memory available unknown: silent
+    # (pytest turns any warning into an error)
+    _prepare(**LONG, outputs="y_p_acc")
+    with temporary_memory_limit(4 * GIB):
+        _prepare(**LONG)
+        with pytest.warns(ValidityWarning, match=r"will need 2\.593 GiB, more than half the memory limit \(4\.000 GiB\)"):
+            _prepare(PAPER, duration=600.0)
+    no_run.setattr(gearsim._memory, "available_memory", lambda: None)  # unknown: the limit alone
+    with pytest.raises(MemoryLimitError, match=r"would need 2\.593 GiB \(limit 2\.000 GiB\)"):
+        _prepare(PAPER, duration=600.0)
+
+
+def test_the_memory_available_is_read_from_the_system(tmp_path):
+    from gearsim._memory import _read_bytes, available_memory
+
+    if sys.platform.startswith("linux"):
+        a = available_memory()
+        assert a is not None and 0 < a < 2**60
+    (tmp_path / "max").write_text("max\n")
+    (tmp_path / "current").write_text("123456\n")
+    assert _read_bytes(str(tmp_path / "max")) is None and _read_bytes(str(tmp_path / "current")) == 123456.0
+    assert _read_bytes(str(tmp_path / "missing")) is None

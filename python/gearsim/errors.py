@@ -55,8 +55,9 @@ class SignalNotKeptError(ParameterError, AttributeError):
 
 
 class MemoryLimitError(GearsimError, ValueError):
-    """An output (a transform, a simulated record) would exceed the memory limit; the message
-    gives the size and how to reduce it."""
+    """An output (a transform, a simulated record) would exceed the memory limit, or a
+    simulated record the memory available now; the message gives the size and how to reduce
+    it."""
 
 
 class ConfigError(ParameterError):
@@ -93,5 +94,7 @@ class ValidityWarning(UserWarning):
     example the Sainsot fillet-foundation fit for a very small bore; the message gives the
     bore radii that bring it back), or a value is valid but implausible for a gear, most
     likely a unit slip (``module = 3.0 m ... is it in mm? pass 0.003``; the bounds are listed
-    in the docstrings of :class:`~gearsim.Gear` and :class:`~gearsim.System`). It is raised at
-    the line that built the gear or system."""
+    in the docstrings of :class:`~gearsim.Gear` and :class:`~gearsim.System`), or an output
+    that fits in memory but is large: a simulation record above half the memory limit (1 GiB
+    by default; docs/integrator.md). It is raised at the line that built the gear or system,
+    or that asked for the output."""

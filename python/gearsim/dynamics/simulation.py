@@ -145,8 +145,16 @@ def simulate(
         The record (for ``output="measured"`` with its 5x oversampled solution and the
         filtering's working copies) would exceed the memory limit of
         :func:`gearsim.timefrequency.set_memory_limit` (default 2 GiB); checked before
-        anything is allocated. Shorten ``duration``, keep fewer signals with ``outputs=``
-        or raise the limit.
+        anything is allocated, as is a record larger than the memory available now (Linux's
+        MemAvailable, or a container's limit). Shorten ``duration``, lower ``fs``, keep
+        fewer signals with ``outputs=`` or raise the limit.
+
+    Warns
+    -----
+    gearsim.errors.ValidityWarning
+        A record that fits but needs more than half the memory limit (1 GiB at the default
+        2 GiB: 300 s of every signal at 20 kHz takes 1.3 GiB), naming its size and how to
+        make it smaller; the warnings of the system and the faults.
 
     Examples
     --------
@@ -302,7 +310,12 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
         recorded = _recorded(kept)
     job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept, recorded,
                _memory.get_memory_limit(), sampling, q, speed, others)
-    _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
+    need = _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
+    signals = len(_RECORD if kept is None else kept.names)
+    _memory.check_output(f"this simulation ({count} samples of {signals} signals)",
+                         need, job.memory_limit,
+                         'shorten the duration, lower fs (the samples kept per second, at least 2 x the mesh frequency) '
+                         'or keep only the signals needed with outputs=("y_p_acc", ...)')
     return job
 
 
