@@ -4,6 +4,7 @@ the constructor it names, and refused, naming the key, when a key or a value is 
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -28,8 +29,6 @@ def test_the_real_gears_example_is_the_api_and_runs_as_it(tmp_path):
     cfg = load_config(EXAMPLES / "real_gears.toml")
     relief = gearsim.ToothModification(tip_relief=3e-6, tip_relief_length=3.7e-3)
     errors = gearsim.ToothErrors.iso1328(6, seed=3)
-    from dataclasses import replace
-
     pair = gearsim.GearPair(replace(PAPER.pinion, modification=relief, errors=errors),
                             replace(PAPER.wheel, modification=relief, errors=errors))
     system = gearsim.System.paper(pair=pair, motor_torque=20.0, torque_fluctuation=[(2.0, 40.0, 0.0)])

@@ -198,11 +198,11 @@ def test_a_failing_case_is_named_and_the_others_are_kept(tmp_path):
 @pytest.mark.parametrize("grid, message", [
     # a crack depth in mm: the crack would run through the tooth, which its geometry shows
     ({"crack_depth": [0.0, 1e-3, 2.0], "duration": 0.03},
-     r"^case 2 \(crack_depth=2\.0, duration=0\.03\): crack_depth = 2\.0 is out of range: < 5\.16\d*e-3 m \(the crack would "
-     r"run through the tooth"),
+     (r"^case 2 \(crack_depth=2\.0, duration=0\.03\): crack_depth = 2\.0 is out of range: < 5\.16\d*e-3 m \(the crack would "
+      r"run through the tooth")),
     ([{"duration": 0.03}, {"fault": "chipped_tooth", "chip_height": 1.0, "fault_gear": "wheel", "duration": 0.03}],
-     r"^case 1 \(fault='chipped_tooth', chip_height=1\.0, fault_gear='wheel', duration=0\.03\): chip_height = 1\.0 is out of "
-     r"range: 0 < height < "),
+     (r"^case 1 \(fault='chipped_tooth', chip_height=1\.0, fault_gear='wheel', duration=0\.03\): chip_height = 1\.0 is out "
+      r"of range: 0 < height < ")),
 ])
 def test_every_case_is_checked_before_any_runs(tmp_path, grid, message):
     ran: list[int] = []

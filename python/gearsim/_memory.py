@@ -178,5 +178,5 @@ def check_output(what: str, need: float, limit: float, remedy: str) -> None:
         raise MemoryLimitError(f"{what} would need {need / _GIB:.3f} GiB, more than the {available / _GIB:.3f} GiB of "
                                f"memory available now: {remedy}")
     if need > 0.5 * limit:
-        v.warn_validity([f"{what} will need {need / _GIB:.3f} GiB, more than half the memory limit "
-                         f"({limit / _GIB:.3f} GiB): {remedy}"])
+        v.warn_validity([(f"{what} will need {need / _GIB:.3f} GiB, more than half the memory limit "
+                          f"({limit / _GIB:.3f} GiB): {remedy}")])

@@ -91,10 +91,10 @@ def _span(pair: GearPair, revolution: object, crack: Crack | None = None, faults
     if got % need:
         z1, z2 = pair.pinion.teeth, pair.wheel.teeth
         name = {z1: "a pinion revolution", z2: "a wheel revolution"}.get(need, "the hunting period lcm(Z1, Z2)")
-        v.warn_validity([f"revolution = {revolution!r} covers {got} mesh period{'s' * (got > 1)}, but with "
-                         f"{' and '.join(differs['pinion'] + differs['wheel'])} the mesh repeats only after {need} "
-                         f"({name}): the result may miss a faulty or deviating tooth; leave revolution = None "
-                         f"(the default) for the {need} mesh periods"])
+        v.warn_validity([(f"revolution = {revolution!r} covers {got} mesh period{'s' * (got > 1)}, but with "
+                          f"{' and '.join(differs['pinion'] + differs['wheel'])} the mesh repeats only after {need} "
+                          f"({name}): the result may miss a faulty or deviating tooth; leave revolution = None "
+                          f"(the default) for the {need} mesh periods")])
     return periods
 
 
