@@ -1,5 +1,5 @@
-"""Loaded static transmission error (LSTE), tip-relief design and the Harris map
-(docs/real_gears.md §7).
+"""Loaded static transmission error (LSTE) and the Harris map (docs/real_gears.md §7; the
+tip-relief design is in :mod:`gearsim.stiffness.relief_design`).
 
 At each pinion angle of a uniform grid, the tooth pairs in contact (the pairs of
 :func:`~gearsim.mesh_stiffness`, with its grid and tooth numbering) each have their
@@ -33,22 +33,15 @@ from ..errors import ParameterError, ParameterTypeError
 from .crack import Crack, RootModel
 from .faults import Fault
 from .geometry import GearPair
-from .mesh import _check_common, pair_stiffness
-from .modification import ReliefShape, ToothModification
+from .mesh import _check_common
+from .modification import ToothModification
 
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["TransmissionError", "HarrisMap", "static_transmission_error", "design_tip_relief", "harris_map"]
+__all__ = ["TransmissionError", "HarrisMap", "static_transmission_error", "harris_map"]
 
-Span = bool | Literal["hunting"]
-
-# design_tip_relief's search grid: 51 values of each bound, steps of 2 % of the C_a range and
-# 1.8 % of g_alpha (2 % of the L_a range)
-_GRID = 51
-# Nelder-Mead runs from this many of the best grid points
-_STARTS = 4
-
+Span = bool | Literal["hunting"] | None
 
 def _xarray() -> Any:
     try:
@@ -65,8 +58,44 @@ def _periods(pair: GearPair, revolution: object) -> int:
     if isinstance(revolution, str):
         if revolution == "hunting":
             return math.lcm(pair.pinion.teeth, pair.wheel.teeth)
-        raise ParameterError(f"revolution = {revolution!r} is not one of False, True, 'hunting'")
-    raise ParameterTypeError(f"revolution must be a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
+        raise ParameterError(f"revolution = {revolution!r} is not one of None, False, True, 'hunting'")
+    raise ParameterTypeError(f"revolution must be None, a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
+
+
+def _repeat(pair: GearPair, pinion: bool, wheel: bool) -> int:
+    """Mesh periods after which a pair whose pinion teeth (wheel teeth) differ repeats: Z1,
+    Z2, or lcm(Z1, Z2) when both do."""
+    return math.lcm(pair.pinion.teeth if pinion else 1, pair.wheel.teeth if wheel else 1)
+
+
+def _span(pair: GearPair, revolution: object, crack: Crack | None = None, faults: tuple[Fault, ...] = ()) -> int:
+    """The mesh periods to ask the kernel for.
+
+    None (automatic): the period after which the inputs repeat, so that every faulty or
+    deviating tooth meets the mesh in every pairing that matters (docs/real_gears.md §7.1).
+    An explicit ``revolution`` whose record does not cover that period warns.
+    """
+    differs: dict[str, list[str]] = {"pinion": [], "wheel": []}
+    for gear in ("pinion", "wheel"):
+        if getattr(pair, gear).errors is not None:
+            differs[gear].append(f"the {gear}'s tooth errors")
+    for f in ((crack,) if crack is not None else ()) + faults:
+        differs[f.gear].append(f"the {type(f).__name__} on {f.gear} tooth {f.tooth}")
+    need = _repeat(pair, bool(differs["pinion"]), bool(differs["wheel"]))
+    if revolution is None:
+        return need
+    periods = _periods(pair, revolution)
+    # the kernel stretches a record with spalls, chips or broken teeth to their period (not
+    # one with only a crack or tooth errors), so the record it returns is this long
+    got = math.lcm(periods, _repeat(pair, *(any(f.gear == g for f in faults) for g in ("pinion", "wheel"))))
+    if got % need:
+        z1, z2 = pair.pinion.teeth, pair.wheel.teeth
+        name = {z1: "a pinion revolution", z2: "a wheel revolution"}.get(need, "the hunting period lcm(Z1, Z2)")
+        v.warn_validity([(f"revolution = {revolution!r} covers {got} mesh period{'s' * (got > 1)}, but with "
+                          f"{' and '.join(differs['pinion'] + differs['wheel'])} the mesh repeats only after {need} "
+                          f"({name}): the result may miss a faulty or deviating tooth; leave revolution = None "
+                          f"(the default) for the {need} mesh periods")])
+    return periods
 
 
 def _modification(name: str, m: object) -> ToothModification | None:
@@ -109,7 +138,8 @@ class TransmissionError:
     force : float
         Mesh force F = T / r_b1 along the line of action (N).
     pair, points_per_mesh, revolution, crack, root_model
-        The inputs (``crack``: the one given as ``crack=`` or in ``faults``).
+        The inputs (``crack``: the one given as ``crack=`` or in ``faults``; ``revolution``
+        None when automatic: :attr:`mesh_periods` gives the span).
     faults : tuple of Spall, ChippedTooth, BrokenTooth
         The other faults.
     """
@@ -232,7 +262,7 @@ def static_transmission_error(
     *,
     points_per_mesh: int = 200,
     faults: Sequence[Crack | Fault] = (),
-    revolution: Span = False,
+    revolution: Span = None,
     root_model: RootModel = "block",
     crack: Crack | None = None,
 ) -> TransmissionError:
@@ -257,17 +287,20 @@ def static_transmission_error(
         and at most one :class:`~gearsim.Crack` (which then acts as ``crack=``; not both).
         A pair holding a faulty tooth carries with its slices: the intact face width at its
         separation e, a pit's width once the deflection passes e plus the pit's depth, nothing
-        outside a chip's window or for a broken tooth. The record then spans at least the
-        faults' period (as :func:`~gearsim.mesh_stiffness`): the least common multiple of it
-        and the span ``revolution`` asks for. Where no pair can carry, ``te`` is NaN and a
-        :class:`~gearsim.errors.ValidityWarning` says at how many positions.
-    revolution : bool or "hunting", default False
-        False: one mesh period from pinion angle 0 (pinion tooth 0 and wheel tooth 0
-        entering, the pair behind them leaving), enough for identical teeth. True: one pinion
-        revolution, Z1 mesh periods, needed when the teeth differ (deviations, runout, a
-        crack on the pinion). "hunting": lcm(Z1, Z2) mesh periods, after which the same
-        teeth meet again, needed for every pairing of wheel teeth (wheel deviations or a
-        wheel crack; wheel runout repeats only then).
+        outside a chip's window or for a broken tooth. Where no pair can carry, ``te`` is NaN
+        and a :class:`~gearsim.errors.ValidityWarning` says at how many positions.
+    revolution : None, bool or "hunting", default None
+        The span of the record, from pinion angle 0 (pinion tooth 0 and wheel tooth 0
+        entering, the pair behind them leaving). None (automatic): the period after which
+        the mesh repeats, so that every faulty or deviating tooth meets the mesh with every
+        tooth it can: one mesh period when the teeth of both gears are identical; Z1 mesh
+        periods (a pinion revolution) when only the pinion's teeth differ (tooth errors, a
+        crack or fault on the pinion); Z2 (a wheel revolution) when only the wheel's do;
+        lcm(Z1, Z2) (the hunting period) when both do. Explicit: False, one mesh period; True,
+        a pinion revolution; "hunting", lcm(Z1, Z2). With spalls, chipped or broken teeth
+        the kernel stretches an explicit span to the least common multiple of it and their
+        period (as :func:`~gearsim.mesh_stiffness`); a record that still does not cover the
+        automatic period (a crack or tooth errors with False, wheel errors with True) warns.
     root_model : {"block", "tian"}
         Tooth root model of the stiffness (see :mod:`gearsim.stiffness.mesh`).
     crack : Crack, optional
@@ -283,18 +316,15 @@ def static_transmission_error(
         A torque below 0 or not finite, a grid out of range, a fault on a tooth the gear does
         not have or off the active flank, a relief longer than the path of contact.
     gearsim.errors.ParameterTypeError
-        ``faults`` not a list or tuple of gearsim faults.
+        ``faults`` not a list or tuple of gearsim faults, ``revolution`` not None, a bool or
+        "hunting".
 
     Warns
     -----
     gearsim.errors.ValidityWarning
         Where no tooth pair is in contact (a broken tooth, a deep chip): the transmission
-        error is undefined there.
-
-    Warns
-    -----
-    gearsim.errors.ValidityWarning
-        A torque that loads the teeth with more than 1e7 N/m of face width (5 times what
+        error is undefined there. An explicit ``revolution`` whose record is shorter than
+        the period the faults and tooth errors need (it may miss them). A torque that loads the teeth with more than 1e7 N/m of face width (5 times what
         hardened steel carries): most likely a torque in N mm (20000 for 20 N m).
 
     Examples
@@ -312,11 +342,14 @@ def static_transmission_error(
     >>> chipped = gearsim.static_transmission_error(pair, 20.0, faults=[gearsim.ChippedTooth(0.5e-3)])
     >>> chipped.mesh_periods, round(chipped.max * 1e6, 3)  # a pinion revolution; um
     (25, 3.489)
+    >>> cracked = gearsim.static_transmission_error(pair, 20.0, crack=gearsim.Crack(1e-3, tooth=12))
+    >>> cracked.mesh_periods, round(cracked.peak_to_peak * 1e6, 3)  # the cracked tooth's revolution; um
+    (25, 1.757)
     """
     crack, others = _check_common(pair, crack, root_model, faults)
     t = v.number("torque", torque)
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = _periods(pair, revolution)
+    periods = _span(pair, revolution, crack, others)
     v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
     out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack, list(others))
     v.warn_validity(out.pop("warnings"))
@@ -339,7 +372,8 @@ class HarrisMap:
     modifications : tuple of ToothModification or None
         Each applied to both gears in place of their own (None: unmodified).
     pair, points_per_mesh, revolution, root_model, crack, faults
-        The inputs (``crack``: the one in ``faults``; ``faults``: the others).
+        The inputs (``crack``: the one in ``faults``; ``faults``: the others; ``revolution``
+        None when automatic).
     """
 
     torque: np.ndarray
@@ -410,7 +444,7 @@ def harris_map(
     modifications: Sequence[ToothModification | None],
     *,
     points_per_mesh: int = 200,
-    revolution: Span = False,
+    revolution: Span = None,
     root_model: RootModel = "block",
     faults: Sequence[Crack | Fault] = (),
 ) -> HarrisMap:
@@ -426,8 +460,9 @@ def harris_map(
     modifications : sequence of ToothModification or None
         Each applied to both gears (None: unmodified teeth).
     points_per_mesh, revolution, root_model, faults
-        As for :func:`static_transmission_error` (a crack goes in ``faults``); positions
-        where a fault leaves no pair carrying are skipped, as there.
+        As for :func:`static_transmission_error` (a crack goes in ``faults``): by default
+        the record spans the period the faults and the pair's tooth errors need, and
+        positions where a fault leaves no pair carrying are skipped, as there.
 
     Returns
     -------
@@ -443,7 +478,8 @@ def harris_map(
     -----
     gearsim.errors.ValidityWarning
         The largest torque loads the teeth with more than 1e7 N/m of face width (a torque in
-        N mm?), as for :func:`static_transmission_error`.
+        N mm?), or an explicit ``revolution`` is shorter than the period the faults and tooth
+        errors need, as for :func:`static_transmission_error`.
 
     Examples
     --------
@@ -466,115 +502,10 @@ def harris_map(
                                  f"got {type(modifications).__name__}")
     mods = tuple(_modification(f"modifications[{i}]", m) for i, m in enumerate(modifications))
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = _periods(pair, revolution)
+    periods = _span(pair, revolution, crack, others)
     if t.size and np.all(np.isfinite(t)):
         v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "max(torques)", float(t.max())))
     out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model,
                                        crack, list(others))
     return HarrisMap(torque=t, modifications=mods, pair=pair, points_per_mesh=n, revolution=revolution,
                      root_model=root_model, crack=crack, faults=others, **out)
-
-
-def design_tip_relief(
-    pair: GearPair,
-    torque: float,
-    *,
-    shape: ReliefShape = "linear",
-    points_per_mesh: int = 200,
-) -> ToothModification:
-    """The tip relief, the same on both gears, that minimises the peak-to-peak LSTE at a torque.
-
-    The search is over the amount C_a and the length L_a (Harris 1958: relief sized for one
-    load flattens the transmission error there):
-
-    1. a grid of 51 x 51 values, C_a in [0, 3 F / k_min] and L_a in [0.1, 1] g_alpha, with
-       F = T / r_b1, k_min the smallest single-pair stiffness along the path of contact and
-       g_alpha the path of contact (steps of 2 % of the C_a range and 1.8 % of g_alpha);
-    2. from each of the four best grid points more than two steps apart (the objective has
-       many shallow dents), a 21 x 21 grid over the neighbouring cells, then Nelder-Mead
-       (scipy.optimize) within the same bounds from its best point; the best end wins.
-
-    Both stages use the same positions: one mesh period of ``points_per_mesh`` points, or a
-    pinion revolution when either gear has deviations (then the teeth differ). The objective,
-    max - min over the grid, is not smooth, so the optimum is a grid optimum; a finer grid
-    moves it slightly (docs/real_gears.md §7.4).
-
-    Parameters
-    ----------
-    pair : GearPair
-        Its deviations are kept; its own modifications are ignored. The relief is designed for
-        sound teeth: there is no ``faults=`` (check a design on a faulty pair with
-        :func:`harris_map`).
-    torque : float
-        Design pinion torque (N m), finite and > 0.
-    shape : {"linear", "parabolic"}
-    points_per_mesh : int, default 200
-
-    Returns
-    -------
-    ToothModification
-        Tip relief only (no root relief), for both gears.
-
-    Examples
-    --------
-    >>> import gearsim
-    >>> pair = gearsim.GearPair.paper()
-    >>> m = gearsim.design_tip_relief(pair, 20.0)
-    >>> round(m.tip_relief * 1e6, 2), round(m.tip_relief_length * 1e3, 2)  # um, mm
-    (3.99, 3.02)
-    >>> h = gearsim.harris_map(pair, [20.0], [m])
-    >>> bool(h.peak_to_peak[0, 0] < 0.25e-6)
-    True
-    """
-    try:
-        from scipy.optimize import minimize
-    except ImportError:
-        raise ImportError("design_tip_relief needs scipy (its Nelder-Mead search): pip install scipy") from None
-    if not isinstance(pair, GearPair):
-        raise ParameterTypeError(f"pair must be a gearsim.GearPair, got {type(pair).__name__}")
-    t = v.number("torque", torque)
-    _core.check_design_torque(t)
-    v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
-    v.option("shape", shape)
-    n = v.count("points_per_mesh", points_per_mesh)
-    periods = pair.pinion.teeth if (pair.pinion.errors is not None or pair.wheel.errors is not None) else 1
-    path = pair.contact_end - pair.contact_start
-    k_min = float(pair_stiffness(pair, np.linspace(pair.contact_start, pair.contact_end, 201)).total.min())
-    c_max = 3.0 * t / pair.pinion.base_radius / k_min
-
-    def peak_to_peak(mods: list[ToothModification]) -> np.ndarray:
-        return _core.transmission_error_map(pair.pinion, pair.wheel, [t], mods, n, periods, "block")["peak_to_peak"][:, 0]
-
-    # x = (C_a / c_max, L_a / g_alpha): both of order 1 for the simplex
-    def relief(x: np.ndarray) -> ToothModification:
-        return ToothModification(tip_relief=float(x[0]) * c_max, tip_relief_length=float(x[1]) * path, shape=shape)
-
-    amounts, lengths = np.linspace(0.0, 1.0, _GRID), np.linspace(0.1, 1.0, _GRID)
-    grid = np.array([(a, b) for a in amounts for b in lengths])
-    ptp = peak_to_peak([relief(x) for x in grid])
-    step = np.array([amounts[1], lengths[1] - lengths[0]])
-    # The objective is jagged (each grid position that changes its active pair set makes a
-    # kink), so Nelder-Mead stops in the first dent it finds: start it from the best grid
-    # points that are more than two steps apart, and keep the best end.
-    starts: list[np.ndarray] = []
-    for i in np.argsort(ptp, kind="stable"):
-        if all(np.any(np.abs(grid[i] - s0) > 2.0 * step) for s0 in starts):
-            starts.append(grid[i])
-        if len(starts) == _STARTS:
-            break
-    best_x, best_f = grid[int(np.argmin(ptp))], float(ptp.min())
-    lo, hi = np.array([0.0, 0.1]), np.array([1.0, 1.0])
-    local = np.linspace(-1.0, 1.0, 21)
-    for x0 in starts:
-        # a finer grid over the neighbouring cells finds the deepest dent near the start,
-        # then a simplex of a tenth of a cell polishes it
-        fine = np.clip([x0 + step * (a, b) for a in local for b in local], lo, hi)
-        x1 = fine[int(np.argmin(peak_to_peak([relief(x) for x in fine])))]
-        simplex = np.clip([x1, x1 + (0.1 * step[0], 0.0), x1 + (0.0, 0.1 * step[1])], lo, hi)
-        result = minimize(lambda x: float(peak_to_peak([relief(x)])[0]), x1, method="Nelder-Mead",
-                          bounds=list(zip(lo, hi)),
-                          options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-14, "maxfev": 400})
-        if result.fun < best_f:
-            best_x, best_f = result.x, float(result.fun)
-    x = best_x
-    return relief(np.clip(x, [0.0, 0.1], [1.0, 1.0]))
