@@ -115,7 +115,10 @@ def run_scipy(r, n, path):
     if not path.is_file():
         print(f"scipy reference {path} not found; skipping solve_ivp.")
         return None
-    # Imported by path: tests/ is not a package and must not need to be one.
+    # Imported by path: tests/ is not a package and must not need to be one. The reference
+    # imports its sibling modules (reference_eom, reference_curves) by name.
+    if str(path.parent) not in sys.path:
+        sys.path.insert(0, str(path.parent))
     spec = importlib.util.spec_from_file_location("reference_dynamics", path)
     ref = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = ref          # its dataclasses look their module up there

@@ -2,9 +2,11 @@
 
 Written from the fault model (the docstrings of ``gearsim.Spall``, ``ChippedTooth`` and
 ``BrokenTooth``, docs/real_gears.md §1-6, docs/dynamics.md, docs/integrator.md), not from
-gearsim's Rust source. It reuses tests/reference_contact.py (separations, per-pair contact
-boundaries, right-hand side, events, graze scan, quasi-static deflection) and
-tests/reference_dynamics.py (parameters, the aggregate right-hand side and backlash events).
+gearsim's Rust source. It reuses the per-pair reference (tests/reference_separations.py,
+the slots of tests/reference_slots.py, the segment driver of tests/reference_segments.py, the
+quasi-static deflection of tests/reference_contact.py) and tests/reference_dynamics.py
+(parameters, the aggregate right-hand side and backlash events); what is left here is the
+fault geometry and the strips it makes.
 
 Fault model (SI units; positions s along the line of action from N1)
 --------------------------------------------------------------------
@@ -45,10 +47,10 @@ ending) takes the state its boundaries give at that instant. A strip is identifi
 before and after the pit, with a smaller k over it.
 
 How the pit depth enters: on the drive side a pit strip is the intact one with its separation
-e_i + d, i.e. with the rigid part r_i + d; on the back side it is the intact one. The reference
-evaluates a strip through two views of a reference_contact Slot (``drive_view`` with r + d,
-``back_view`` with r), so that reference_contact's boundaries, right-hand side and events are
-used unchanged.
+e_i + d, i.e. with the rigid part r_i + d; on the back side it is the intact one. A strip is a
+slot of tests/reference_slots.py with ``depth`` d (its drive boundary uses r_i + d, its back
+boundary r_i), so that the per-pair boundaries, right-hand side, events and driver are used
+unchanged. The driver orders a strip set's events drive side first (``by_side``).
 
 Friction: ``friction_split="stiffness"`` only (each strip's |N_i|; aggregate |N| k_j/K, 0 for
 a pair that carries nothing). ``"equal"`` and ``"single"`` share |N| among the pairs that
@@ -66,7 +68,6 @@ the stiffness of ideal teeth) for a separate check.
 """
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 import time
@@ -75,11 +76,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-import reference_contact as rc
 import reference_dynamics as rd
-
-DRIVE, OPEN, BACK = rc.DRIVE, rc.OPEN, rc.BACK
-STATE_NAMES, ACC_NAMES = rc.STATE_NAMES, rc.ACC_NAMES
+from reference_contact import quasi_static_deflection
+from reference_curves import pair_curve
+from reference_eom import ACC_NAMES, STATE_NAMES  # noqa: F401  (the names the tests read off rf)
+from reference_segments import ContactResult, prepare, run_segments
+from reference_separations import Separations
+from reference_slots import BACK, DRIVE, OPEN, Slot, breakpoint_fractions, slots_at  # noqa: F401
 INTACT, PIT = "intact", "pit"
 EDGE_MERGE = 1e-9        # fault-edge fractions this close to another breakpoint are merged
 
@@ -161,8 +164,8 @@ class FaultTable:
 
 
 def fault_fractions(p, sep, table):
-    """reference_contact's breakpoint fractions plus the fault edges, merged within EDGE_MERGE."""
-    out = list(rc.breakpoint_fractions(p, sep))
+    """The per-pair breakpoint fractions plus the fault edges, merged within EDGE_MERGE."""
+    out = list(breakpoint_fractions(p, sep))
     for f in table.fractions(p.pb):
         if all(min(abs(f - g), 1.0 - abs(f - g)) > EDGE_MERGE for g in out):
             out.append(f)
@@ -181,71 +184,35 @@ class Scaled:
 
 
 @dataclass
-class Strip(rc.Slot):
+class Strip(Slot):
     kind: str = INTACT
     fraction: float = 1.0
-    depth: float = 0.0
     pair_n: int = 0          # mesh count of the strip's pair (``n`` is the strip key)
-
-    def drive_view(self):
-        """The strip as a reference_contact slot for its drive boundary: e_i + d."""
-        return dataclasses.replace(self, r=self.r + self.depth) if self.depth else self
-
-    def back_view(self):
-        return self
 
 
 def strips_at(t, p, sep, table, healthy):
     """The strips in contact at t (locked over a segment), newest pair first."""
     out = []
-    for sl in rc.slots_at(t, p, sep, (healthy, healthy, None)):
+    for sl in slots_at(t, p, sep, (healthy, healthy, None)):
         s = sl.offset + p.V * t
         for kind, w, d in table.strips(sl.tp, sl.tw, s):
             out.append(Strip(n=(sl.n, kind), offset=sl.offset, curve=Scaled(healthy, w), sgn=sl.sgn,
-                             tp=sl.tp, tw=sl.tw, r=sl.r, active=sl.active, kind=kind, fraction=w,
-                             depth=d, pair_n=sl.n))
-    return out
-
-
-def strip_boundaries(p, sep, st, t, z):
-    """(drive boundary u - e_i - d - b, back boundary u - e_c - r_i + p^c_i + b)."""
-    return (rc.boundaries(p, sep, st.drive_view(), t, z)[0],
-            rc.boundaries(p, sep, st.back_view(), t, z)[1])
-
-
-def state_from_boundaries(p, sep, st, t, z):
-    gd, gb = strip_boundaries(p, sep, st, t, z)
-    return DRIVE if gd > 0.0 else (BACK if gb < 0.0 else OPEN)
-
-
-def make_strip_rhs(p, sep, strips, states, diag=False):
-    """reference_contact's right-hand side over the strips: each in the view of the side it
-    touches (the rate of an open strip does not involve r)."""
-    views = [st.back_view() if states[st.n] == BACK else st.drive_view() for st in strips]
-    return rc.make_rhs(p, sep, views, states, diag=diag)
-
-
-_DRIVE_MOVES = {(DRIVE, OPEN), (OPEN, DRIVE)}
-
-
-def make_strip_events(p, sep, strips, states, t_start, y_start):
-    """reference_contact's events: the drive-boundary ones from the drive views, the
-    back-boundary ones from the back views. [(event, strip index, new state)]."""
-    out = []
-    for views, drive_side in (([st.drive_view() for st in strips], True),
-                              ([st.back_view() for st in strips], False)):
-        for ev, i, new in rc.make_events(p, sep, views, states, t_start, y_start):
-            if ((states[strips[i].n], new) in _DRIVE_MOVES) == drive_side:
-                out.append((ev, i, new))
+                             tp=sl.tp, tw=sl.tw, r=sl.r, active=sl.active, depth=d, kind=kind, fraction=w,
+                             pair_n=sl.n))
     return out
 
 
 # ----------------------------------------------------------------------------- drivers
 @dataclass
-class FaultResult(rc.ContactResult):
+class FaultResult(ContactResult):
     path: str = ""                          # "strips" or "aggregate"
     table: FaultTable | None = None
     min_pit_margin: float = math.inf        # pit strips: min over samples of |drive boundary|
+
+    def sample(self, slot, gd, gb):
+        super().sample(slot, gd, gb)
+        if slot.kind == PIT:
+            self.min_pit_margin = min(self.min_pit_margin, abs(gd))
 
 
 def reference_faults(response, *, rtol=1e-10, atol=None, t_final=None, faults=None):
@@ -263,7 +230,7 @@ def reference_faults(response, *, rtol=1e-10, atol=None, t_final=None, faults=No
 def reference_faults_inputs(*, system, faults, t, initial_state, load_torque, mean_mesh_stiffness,
                             rtol=1e-10, atol=None, t_final=None, path=None):
     p = rd._params(system, load_torque, mean_mesh_stiffness)
-    sep = rc.Separations(system, p)
+    sep = Separations(system, p)
     table = FaultTable(system, faults)
     if p.mu > 0.0 and p.split != "stiffness" and table.faults:
         # |N| / n_pairs or |N| on the newest pair: not defined for a pair that carries nothing
@@ -275,122 +242,18 @@ def reference_faults_inputs(*, system, faults, t, initial_state, load_torque, me
               rtol=rtol, atol=atol, t_final=t_final)
 
 
-def _setup(system, p, t, initial_state, rtol, atol, t_final, fr):
-    if str(getattr(system, "deadzone_on", "full")) != "full":
-        raise NotImplementedError("deadzone_on='torsional' is not in the fault reference")
-    if str(getattr(system, "radius", "base")) != "base":
-        raise NotImplementedError("radius='pitch' is not in the fault reference")
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0) or t[0] < 0.0:
-        raise ValueError("t must be increasing and >= 0")
-    atol = rtol * rd.ATOL_SCALE if atol is None else atol
-    t_end = float(t[-1]) if t_final is None else max(float(t[-1]), float(t_final))
-    edges = [0.0, *rc.breakpoints(p, fr, 0.0, t_end, t), t_end]
-    return t, np.asarray(initial_state, float).copy(), atol, edges
-
-
 def reference_faults_strips(*, system, table, p, sep, t, initial_state, rtol=1e-10, atol=None,
                             t_final=None):
-    """Per-pair (strip) reference: reference_contact's driver over the strips."""
-    t0_wall = time.perf_counter()
-    healthy = rc.pair_curve(system, p)
-    t, y, atol, edges = _setup(system, p, t, initial_state, rtol, atol, t_final,
-                               fault_fractions(p, sep, table))
-    n = t.size
-    Y, A, D = np.full((n, 16), np.nan), np.full((n, 8), np.nan), np.full((n, 3), np.nan)
-    log = [None] * n
-    res = FaultResult(t=t, states=Y, accelerations=A, mesh_deflection=None, mesh_force=None,
-                      friction_force=None, mesh_stiffness=None, pair_states=log, params=p,
-                      separations=sep, path="strips", table=table)
-    states = {}
-    for iseg, (ta, tb) in enumerate(itertools.pairwise(edges)):
-        last = iseg == len(edges) - 2
-        strips = strips_at(0.5 * (ta + tb), p, sep, table, healthy)
-        res.n_segments += 1
-        states = {st.n: (states[st.n] if st.n in states else state_from_boundaries(p, sep, st, ta, y))
-                  for st in strips}
-        _flags(res, states)
-        tc = ta
-        while True:
-            rhs = make_strip_rhs(p, sep, strips, states)
-            evs = make_strip_events(p, sep, strips, states, tc, y)
-            sol = solve_ivp(rhs, (tc, tb), y, method="DOP853", rtol=rtol, atol=atol,
-                            dense_output=True, events=[e for e, _, _ in evs] or None)
-            assert sol.success, sol.message
-            res.nfev += sol.nfev
-            hit = None
-            if sol.status == 1:
-                for j in range(len(evs)):
-                    if sol.t_events[j].size:
-                        tj = float(sol.t_events[j][0])
-                        if hit is None or tj < hit[0]:
-                            hit = (tj, j)
-            graze = rc._graze(sol, evs, tc, hit[0] if hit is not None else tb) if evs else None
-            if graze is not None and (hit is None or graze[0] < hit[0]):
-                hit = graze
-                res.n_grazes += 1
-            hi = hit[0] if hit is not None else tb
-            i0 = int(np.searchsorted(t, tc, side="left"))
-            i1 = n if (last and hit is None) else int(np.searchsorted(t, hi, side="left"))
-            if i1 > i0:
-                Y[i0:i1] = sol.sol(t[i0:i1]).T
-                rhs_d = make_strip_rhs(p, sep, strips, states, diag=True)
-                for k in range(i0, i1):
-                    dz, (N, Fx, Kc, Ns) = rhs_d(float(t[k]), Y[k])
-                    A[k] = dz[8:]
-                    D[k] = (N, Fx, Kc)
-                    entry = []
-                    for st, Ni in zip(strips, Ns):
-                        s = st.offset + p.V * float(t[k])
-                        if st.kind == PIT:
-                            gd, _ = strip_boundaries(p, sep, st, float(t[k]), Y[k])
-                            res.min_pit_margin = min(res.min_pit_margin, abs(gd))
-                        entry.append((st.n, states[st.n], s, float(st.curve(min(max(s, p.sA), p.sD))), Ni))
-                    log[k] = tuple(entry)
-            if hit is None:
-                y = np.asarray(sol.sol(tb) if sol.t[-1] != tb else sol.y[:, -1], float).copy()
-                for st in strips:                         # no exit was missed
-                    gd, gb = strip_boundaries(p, sep, st, tb, y)
-                    s_ = states[st.n]
-                    tol = 1e-12
-                    ok = (gd >= -tol if s_ == DRIVE else gb <= tol if s_ == BACK
-                          else (gd <= tol and gb >= -tol))
-                    assert ok, (tb, st.n, s_, gd, gb)
-                break
-            te, j = hit
-            _, i_strip, new = evs[j]
-            st = strips[i_strip]
-            res.events.append((te, st.n, states[st.n], new))
-            states = dict(states)
-            states[st.n] = new
-            y = np.asarray(sol.sol(te), dtype=float).copy()
-            if new == OPEN:
-                # an open zone of no width (or negative): straight into the other contact
-                gd, gb = strip_boundaries(p, sep, st, te, y)
-                if gb - gd <= rc.ZERO_WIDTH:
-                    other = BACK if res.events[-1][2] == DRIVE else DRIVE
-                    res.events.append((te, st.n, OPEN, other))
-                    states[st.n] = other
-            _flags(res, states)
-            tc = te
-            if tc >= tb:
-                break
-    assert np.all(np.isfinite(Y)) and np.all(np.isfinite(A))
-    res.mesh_deflection = rd.mesh_deflection(p, Y)
-    res.mesh_force, res.friction_force, res.mesh_stiffness = D[:, 0], D[:, 1], D[:, 2]
-    res.open_while_loaded = sum(
-        1 for entry in log
-        if any(s_ == OPEN for _, s_, *_ in entry) and any(s_ != OPEN for _, s_, *_ in entry))
-    res.elapsed = time.perf_counter() - t0_wall
-    return res
+    """Per-pair (strip) reference: the per-pair driver over the strips."""
+    started = time.perf_counter()
+    healthy = pair_curve(system, p)
+    t, y, atol, edges = prepare(system, p, t, initial_state, rtol=rtol, atol=atol, t_final=t_final,
+                                fractions=fault_fractions(p, sep, table), name="fault reference")
 
-
-def _flags(res, states):
-    """contact_lost when no strip is closed (none at all included), back_contact."""
-    if all(s_ == OPEN for s_ in states.values()):
-        res.contact_lost = True
-    if any(s_ == BACK for s_ in states.values()):
-        res.back_contact = True
+    def result(**kw):
+        return FaultResult(path="strips", table=table, **kw)
+    return run_segments(p=p, sep=sep, slots_at=lambda tm: strips_at(tm, p, sep, table, healthy), t=t, y=y,
+                        edges=edges, rtol=rtol, atol=atol, result=result, by_side=True, started=started)
 
 
 class _Zero:
@@ -416,9 +279,9 @@ def reference_faults_aggregate(*, system, table, p, sep, t, initial_state, rtol=
     t0_wall = time.perf_counter()
     if table.has_pits or sep.any:
         raise ValueError("a spall or a separation runs the per-pair model")
-    healthy = rc.pair_curve(system, p)
-    t, y, atol, edges = _setup(system, p, t, initial_state, rtol, atol, t_final,
-                               fault_fractions(p, sep, table))
+    healthy = pair_curve(system, p)
+    t, y, atol, edges = prepare(system, p, t, initial_state, rtol=rtol, atol=atol, t_final=t_final,
+                                fractions=fault_fractions(p, sep, table), name="fault reference")
     n = t.size
     Y, A, D = np.full((n, 16), np.nan), np.full((n, 8), np.nan), np.full((n, 3), np.nan)
     log = [None] * n
@@ -446,20 +309,9 @@ def reference_faults_aggregate(*, system, table, p, sep, t, initial_state, rtol=
                             dense_output=True, events=[e for e, _ in evs] or None)
             assert sol.success, sol.message
             res.nfev += sol.nfev
-            hit = None
-            if sol.status == 1:
-                for i, (e, new) in enumerate(evs):
-                    if sol.t_events[i].size:
-                        hit = (float(sol.t_events[i][0]), sol.y_events[i][0], new)
-                        break
-            if evs:
-                missed = rd._missed_exit(sol, evs, tc, hit[0] if hit is not None else tb)
-                if missed is not None:
-                    hit = missed
-                    res.n_grazes += 1
-            hi = hit[0] if hit is not None else tb
-            i0 = int(np.searchsorted(t, tc, side="left"))
-            i1 = n if (last and hit is None) else int(np.searchsorted(t, hi, side="left"))
+            hit, grazed = rd.first_exit(sol, evs, tc, tb)
+            res.n_grazes += grazed
+            i0, i1 = rd.samples_in(t, tc, hit[0] if hit is not None else tb, last and hit is None)
             if i1 > i0:
                 Y[i0:i1] = sol.sol(t[i0:i1]).T
                 rhs_d = rd.make_rhs(p, slots, rhs_region, diag=True)
@@ -498,14 +350,14 @@ def fault_static_state(system, faults, mean_mesh_stiffness, load_torque):
     path: the windowed pairs) at t = 0 with separations e_i (+ d for a pit strip), K(0) the
     stiffness of ideal teeth at t = 0 (every pair in its window)."""
     p = rd._params(system, load_torque, mean_mesh_stiffness)
-    sep = rc.Separations(system, p)
+    sep = Separations(system, p)
     table = FaultTable(system, faults)
-    healthy = rc.pair_curve(system, p)
+    healthy = pair_curve(system, p)
     N0 = p.Tm / p.Rbp
     ec, _ = sep.common(0.0)
     ks, es = [], []
     K0 = 0.0
-    for sl in rc.slots_at(0.0, p, sep, (healthy, healthy, None)):
+    for sl in slots_at(0.0, p, sep, (healthy, healthy, None)):
         s = sl.offset
         k = float(healthy(min(max(s, p.sA), p.sD)))
         K0 += k
@@ -513,7 +365,7 @@ def fault_static_state(system, faults, mean_mesh_stiffness, load_torque):
         for _, w, d in table.strips(sl.tp, sl.tw, s):
             ks.append(k * w)
             es.append(e + d)
-    delta = rc.quasi_static_deflection(ks, es, N0)
+    delta = quasi_static_deflection(ks, es, N0)
     du = delta - N0 / K0 if math.isfinite(delta) else 0.0
     z = rd.static_state(system, mean_mesh_stiffness, load_torque)
     z[2] -= du / p.Rbg
