@@ -1,5 +1,7 @@
 """Gear sets and helpers shared by the tests."""
 
+import dataclasses
+
 import numpy as np
 
 import gearsim
@@ -26,3 +28,15 @@ def gear_sets() -> dict[str, gearsim.GearPair]:
 def path_points(pair: gearsim.GearPair, n: int) -> np.ndarray:
     """n contact positions over the whole path, both ends included."""
     return np.linspace(pair.contact_start, pair.contact_end, n)
+
+
+def with_gears(system=None, *, pinion=None, wheel=None, **changes):
+    """``system`` (default the paper's) with gears changed by keyword (modification=, errors=),
+    keeping the masses and inertias: dataclasses.replace passes them as given, whereas
+    System.replace or System.paper(pair=...) would derive them again, since a modified paper
+    gear is no longer the paper's pair."""
+    system = system or gearsim.System.paper()
+    pair = system.pair
+    p = dataclasses.replace(pair.pinion, **(pinion or {}))
+    w = dataclasses.replace(pair.wheel, **(wheel or {}))
+    return dataclasses.replace(system, pair=gearsim.GearPair(p, w), **changes)

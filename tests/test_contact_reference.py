@@ -16,7 +16,6 @@ period, so the whole file takes ~30 s of CPU.
 """
 import dataclasses
 import math
-import time
 
 import numpy as np
 import pytest
@@ -24,6 +23,8 @@ import pytest
 import gearsim
 import reference_contact as rc
 import reference_dynamics as rd
+from gearsets import with_gears
+from reference_compare import MESH, cached_run, compare, compare_run
 
 TOL = 1e-6
 FS = 50000.0
@@ -58,24 +59,12 @@ def _paper(**changes):
     return dataclasses.replace(gearsim.System.paper(), **changes)
 
 
-def _with_gears(system=None, *, pinion=None, wheel=None, **changes):
-    """``system`` with gears changed by keyword (modification=, errors=), keeping the masses
-    and inertias (dataclasses.replace passes them as given: System.replace or
-    System.paper(pair=...) would derive them again, since a modified paper gear is no longer
-    the paper's pair)."""
-    system = system or gearsim.System.paper()
-    pair = system.pair
-    p = dataclasses.replace(pair.pinion, **(pinion or {}))
-    w = dataclasses.replace(pair.wheel, **(wheel or {}))
-    return dataclasses.replace(system, pair=gearsim.GearPair(p, w), **changes)
-
-
 def _long(amount, shape="linear"):
     return gearsim.ToothModification.long(gearsim.GearPair.paper(), amount, shape=shape)
 
 
 def _both(mod, system=None, **changes):
-    return _with_gears(system, pinion={"modification": mod}, wheel={"modification": mod}, **changes)
+    return with_gears(system, pinion={"modification": mod}, wheel={"modification": mod}, **changes)
 
 
 def _pitch_errors(system=None, amplitude=1.5e-6, **changes):
@@ -85,7 +74,7 @@ def _pitch_errors(system=None, amplitude=1.5e-6, **changes):
     fp = rng.uniform(-amplitude, amplitude, pair.pinion.teeth)
     fw = rng.uniform(-amplitude, amplitude, pair.wheel.teeth)
     fp, fw = fp - fp.mean(), fw - fw.mean()
-    return _with_gears(system, pinion={"errors": tooth_errors(pair.pinion, single_pitch=fp)},
+    return with_gears(system, pinion={"errors": tooth_errors(pair.pinion, single_pitch=fp)},
                        wheel={"errors": tooth_errors(pair.wheel, single_pitch=fw)}, **changes)
 
 
@@ -102,7 +91,7 @@ def _profile_runout(system=None, seed=0, **changes):
     ew = tooth_errors(pair.wheel, profile_slope=rng.uniform(-2e-6, 2e-6, Z2),
                       profile_form=rng.uniform(0.0, 2e-6, Z2), runout=3e-6,
                       form_phase=rng.uniform(0.0, 2 * np.pi, Z2), form_cycles=1.5, runout_phase=-1.2)
-    return _with_gears(system, pinion={"errors": ep}, wheel={"errors": ew}, **changes)
+    return with_gears(system, pinion={"errors": ep}, wheel={"errors": ew}, **changes)
 
 
 def _mixed_relief(system=None, **changes):
@@ -114,7 +103,7 @@ def _mixed_relief(system=None, **changes):
     mp = gearsim.ToothModification(tip_relief=12e-6, tip_relief_length=0.7 * La, root_relief=3e-6,
                                    root_relief_length=1e-3, shape="parabolic")
     mw = gearsim.ToothModification(tip_relief=8e-6, tip_relief_length=La)
-    return _with_gears(system, pinion={"modification": mp}, wheel={"modification": mw}, **changes)
+    return with_gears(system, pinion={"modification": mp}, wheel={"modification": mw}, **changes)
 
 
 CASES = {
@@ -153,55 +142,19 @@ CASES = {
                                            load="viscous"), {"friction": 0.05}, 0.005),
 }
 
-
-
-
-
-
 _cache = {}
 
 
 def _run(case):
     """(Response, reference, gearsim seconds), once per case."""
-    if case not in _cache:
-        system, kw, duration = CASES[case]()
-        t0 = time.perf_counter()
-        try:
-            r = gearsim.simulate(system, duration=duration, fs=FS, rtol=1e-10, transient=0.0,
-                                 max_steps=2_000_000, **kw)
-            t_gs = time.perf_counter() - t0
-            _cache[case] = (r, rc.reference_contact(r, t_final=duration), t_gs)
-        except Exception as exc:  # noqa: BLE001 - cached, re-raised for every test of the case
-            _cache[case] = exc
-    if isinstance(_cache[case], Exception):
-        raise _cache[case]
-    return _cache[case]
-
-
-def _ratios(a, b, names):
-    out = {}
-    for j, name in enumerate(names):
-        rng = np.ptp(b[:, j])
-        if rng == 0.0:
-            assert np.all(a[:, j] == 0.0) and np.all(b[:, j] == 0.0), f"{name} not exactly 0"
-            out[name] = 0.0
-        else:
-            out[name] = float(np.max(np.abs(a[:, j] - b[:, j])) / rng)
-    return out
-
-
-MESH = ("mesh_force", "friction_force", "mesh_deflection", "mesh_stiffness")
+    return cached_run(_cache, case, CASES, rc.reference_contact, fs=FS)
 
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_contact_matches_reference(case):
     r, ref, t_gs = _run(case)
     np.testing.assert_array_equal(r.t, np.arange(r.t.size) / r.fs)
-    ratios = _ratios(np.asarray(r.states), ref.states, rc.STATE_NAMES)
-    ratios.update(_ratios(np.asarray(r.accelerations), ref.accelerations, rc.ACC_NAMES))
-    a = np.column_stack([np.asarray(getattr(r, m), float) for m in MESH])
-    b = np.column_stack([getattr(ref, m) for m in MESH])
-    ratios.update(_ratios(a, b, MESH))
+    ratios = compare_run(r, ref)
     worst = max(ratios, key=ratios.get)
     print(f"\n{case}: gearsim {t_gs:.2f} s, reference {ref.elapsed:.1f} s, {ref.n_segments} segments, "
           f"{len(ref.events)} events (gearsim {r.stats['events']}), {ref.n_grazes} grazes, "
@@ -361,7 +314,7 @@ def test_contact_back_contact_flag_at_entry():
     P = gearsim.System.paper()
     fp = np.zeros(P.pair.pinion.teeth)
     fp[2], fp[3] = 8e-6, -8e-6                         # pitch_position[2] = 8 um, others 0
-    sysm = _with_gears(P, pinion={"errors": tooth_errors(P.pair.pinion, single_pitch=fp)})
+    sysm = with_gears(P, pinion={"errors": tooth_errors(P.pair.pinion, single_pitch=fp)})
     assert sysm.pair.pinion.error_table.pitch_position[2] == 8e-6
     r = gearsim.simulate(sysm, duration=0.0025, fs=FS, rtol=1e-10, backlash=1e-6)
     p = rd._params(sysm, r.load_torque, r.mean_mesh_stiffness)
@@ -409,12 +362,12 @@ def test_invariant_zero_separation_per_pair_matches_aggregate(kind):
     base = gearsim.simulate(_paper(), duration=0.005, fs=FS, rtol=1e-10)
     if kind == "zero_errors":
         pair = gearsim.GearPair.paper()
-        sysm = _with_gears(pinion={"errors": tooth_errors(pair.pinion)},
+        sysm = with_gears(pinion={"errors": tooth_errors(pair.pinion)},
                            wheel={"errors": tooth_errors(pair.wheel)})
     else:
         sysm = _paper(transmission_error=((0.0, 1.0, 0.0),))
     r = gearsim.simulate(sysm, duration=0.005, fs=FS, rtol=1e-10)
-    ratios = _ratios(np.asarray(r.states), np.asarray(base.states), rc.STATE_NAMES)
+    ratios = compare(np.asarray(r.states), np.asarray(base.states), rc.STATE_NAMES)
     assert max(ratios.values()) < 1e-8, ratios
     assert not r.contact_lost and r.stats["events"] == 0
 
@@ -494,8 +447,8 @@ def test_refcheck_no_separation_equals_aggregate_reference():
     a = rd.reference_simulate(resp)
     b = rc.reference_contact(resp)
     assert not b.events and not b.contact_lost
-    ratios = _ratios(b.states, a.states, rc.STATE_NAMES)
-    ratios.update(_ratios(b.accelerations, a.accelerations, rc.ACC_NAMES))
+    ratios = compare(b.states, a.states, rc.STATE_NAMES)
+    ratios.update(compare(b.accelerations, a.accelerations, rc.ACC_NAMES))
     assert max(ratios.values()) < 1e-9, ratios
     np.testing.assert_allclose(b.mesh_stiffness, a.mesh_stiffness, rtol=1e-13)
 

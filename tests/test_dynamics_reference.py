@@ -20,6 +20,7 @@ import pytest
 
 import gearsim
 import reference_dynamics as rd
+from reference_compare import compare
 
 
 RPM = 2.0 * math.pi / 60.0
@@ -288,19 +289,6 @@ SLOW_CASES = {
 }
 
 
-def _compare(name, a, b):
-    """Per column max |a - b| / ptp(b); zero-range columns must be exactly 0 in a and b."""
-    ratios = {}
-    for j in range(b.shape[1]):
-        rng = np.ptp(b[:, j])
-        if rng == 0.0:
-            assert np.all(a[:, j] == 0.0) and np.all(b[:, j] == 0.0), f"{name}[{j}] not exactly 0"
-            ratios[j] = 0.0
-        else:
-            ratios[j] = float(np.max(np.abs(a[:, j] - b[:, j])) / rng)
-    return ratios
-
-
 _cache = {}
 
 
@@ -328,18 +316,17 @@ def _check_case(case):
     assert r.t.size == int(round(DURATION * r.fs)) or r.t.size == int(round(DURATION * r.fs)) + 1
     np.testing.assert_array_equal(r.t, np.arange(r.t.size) / r.fs)
     assert r.states.shape == (r.t.size, 16) and r.accelerations.shape == (r.t.size, 8)
-    rs = _compare("states", np.asarray(r.states), ref.states)
-    ra = _compare("accelerations", np.asarray(r.accelerations), ref.accelerations)
+    rs = compare(np.asarray(r.states), ref.states, rd.STATE_NAMES)
+    ra = compare(np.asarray(r.accelerations), ref.accelerations, rd.ACC_NAMES)
     lines = [f"{case}: gearsim {t_gs:.2f} s, reference {ref.elapsed:.1f} s "
              f"({ref.n_segments} segments, {ref.nfev} RHS evaluations, "
              f"{len(ref.events)} backlash events, {ref.n_grazes} grazes)"]
-    lines.append("  states: " + ", ".join(f"{rd.STATE_NAMES[j]} {v:.1e}" for j, v in rs.items()))
-    lines.append("  accel.: " + ", ".join(f"{rd.ACC_NAMES[j]} {v:.1e}" for j, v in ra.items()))
+    lines.append("  states: " + ", ".join(f"{n} {v:.1e}" for n, v in rs.items()))
+    lines.append("  accel.: " + ", ".join(f"{n} {v:.1e}" for n, v in ra.items()))
     worst = max(max(rs.values()), max(ra.values()))
     lines.append(f"  worst error / range = {worst:.2e} (limit {TOL:g})")
     print("\n".join(lines))
-    bad = {rd.STATE_NAMES[j]: v for j, v in rs.items() if not v <= TOL}
-    bad.update({rd.ACC_NAMES[j]: v for j, v in ra.items() if not v <= TOL})
+    bad = {n: v for n, v in {**rs, **ra}.items() if not v <= TOL}
     assert not bad, f"{case}: columns above {TOL:g} of their range: {bad}"
     return r, ref
 
@@ -378,9 +365,8 @@ def test_gearsim_mesh_signals_match_reference(case):
                          r.mesh_stiffness]).astype(float)
     b = np.column_stack([ref.mesh_force, ref.friction_force, ref.mesh_deflection,
                          ref.mesh_deflection, ref.mesh_stiffness])
-    ratios = _compare("mesh signals", a, b)
-    names = ("mesh_force", "friction_force", "mesh_deflection", "dte", "mesh_stiffness")
-    print(f"{case}: " + ", ".join(f"{n} {ratios[j]:.1e}" for j, n in enumerate(names)))
+    ratios = compare(a, b, ("mesh_force", "friction_force", "mesh_deflection", "dte", "mesh_stiffness"))
+    print(f"{case}: " + ", ".join(f"{n} {v:.1e}" for n, v in ratios.items()))
     assert all(v <= TOL for v in ratios.values()), ratios
 
 

@@ -22,7 +22,6 @@ file ~25 s of CPU.
 """
 import dataclasses
 import math
-import time
 
 import numpy as np
 import pytest
@@ -31,12 +30,13 @@ import gearsim
 import reference_contact as rc
 import reference_dynamics as rd
 import reference_faults as rf
+from gearsets import with_gears
+from reference_compare import MESH, cached_run, compare, compare_run
 
 TOL = 1e-6
 FS = 50000.0
 PAIR = gearsim.GearPair.paper()
 FACE = PAIR.pinion.face_width                     # 20 mm
-MESH = ("mesh_force", "friction_force", "mesh_deflection", "mesh_stiffness")
 
 
 # ============================================================================ construction helpers
@@ -44,23 +44,13 @@ def _paper(**changes):
     return dataclasses.replace(gearsim.System.paper(), **changes)
 
 
-def _with_gears(system=None, *, pinion=None, wheel=None, **changes):
-    """``system`` with gears changed by keyword, keeping the masses and inertias (see
-    tests/test_contact_reference.py: System.replace would derive them again)."""
-    system = system or gearsim.System.paper()
-    pair = system.pair
-    p = dataclasses.replace(pair.pinion, **(pinion or {}))
-    w = dataclasses.replace(pair.wheel, **(wheel or {}))
-    return dataclasses.replace(system, pair=gearsim.GearPair(p, w), **changes)
-
-
 def _long_relief(amount):
     mod = gearsim.ToothModification.long(PAIR, amount)
-    return _with_gears(pinion={"modification": mod}, wheel={"modification": mod})
+    return with_gears(pinion={"modification": mod}, wheel={"modification": mod})
 
 
 def _iso(grade, seeds):
-    return _with_gears(pinion={"errors": gearsim.ToothErrors.iso1328(grade, seed=seeds[0])},
+    return with_gears(pinion={"errors": gearsim.ToothErrors.iso1328(grade, seed=seeds[0])},
                        wheel={"errors": gearsim.ToothErrors.iso1328(grade, seed=seeds[1])})
 
 
@@ -134,40 +124,7 @@ _cache = {}
 
 def _run(case):
     """(Response, reference, gearsim seconds), once per case."""
-    if case not in _cache:
-        system, kw, duration = CASES[case]()
-        t0 = time.perf_counter()
-        try:
-            r = gearsim.simulate(system, duration=duration, fs=FS, rtol=1e-10, transient=0.0,
-                                 max_steps=2_000_000, **kw)
-            t_gs = time.perf_counter() - t0
-            _cache[case] = (r, rf.reference_faults(r, t_final=duration), t_gs)
-        except Exception as exc:  # noqa: BLE001 - cached, re-raised for every test of the case
-            _cache[case] = exc
-    if isinstance(_cache[case], Exception):
-        raise _cache[case]
-    return _cache[case]
-
-
-def _ratios(a, b, names):
-    out = {}
-    for j, name in enumerate(names):
-        rng = np.ptp(b[:, j])
-        if rng == 0.0:
-            assert np.all(a[:, j] == 0.0) and np.all(b[:, j] == 0.0), f"{name} not exactly 0"
-            out[name] = 0.0
-        else:
-            out[name] = float(np.max(np.abs(a[:, j] - b[:, j])) / rng)
-    return out
-
-
-def _all_ratios(r, ref):
-    ratios = _ratios(np.asarray(r.states), ref.states, rf.STATE_NAMES)
-    ratios.update(_ratios(np.asarray(r.accelerations), ref.accelerations, rf.ACC_NAMES))
-    a = np.column_stack([np.asarray(getattr(r, m), float) for m in MESH])
-    b = np.column_stack([getattr(ref, m) for m in MESH])
-    ratios.update(_ratios(a, b, MESH))
-    return ratios
+    return cached_run(_cache, case, CASES, rf.reference_faults, fs=FS)
 
 
 # ============================================================================ gearsim vs reference
@@ -175,7 +132,7 @@ def _all_ratios(r, ref):
 def test_fault_matches_reference(case):
     r, ref, t_gs = _run(case)
     np.testing.assert_array_equal(r.t, np.arange(r.t.size) / r.fs)
-    ratios = _all_ratios(r, ref)
+    ratios = compare_run(r, ref)
     worst = max(ratios, key=ratios.get)
     print(f"\n{case}: {ref.path}, gearsim {t_gs:.3f} s, reference {ref.elapsed:.1f} s, {ref.n_segments} segments, "
           f"{len(ref.events)} events (gearsim {r.stats['events']}), {ref.n_grazes} grazes; worst {worst} "
@@ -292,8 +249,8 @@ def test_fault_friction_split_same_on_both_paths(split):
     kw = {"duration": 0.003, "fs": FS, "rtol": 1e-10, "friction": 0.05}
     a = gearsim.simulate(sysm, faults=[Broken(1)], **kw)
     b = gearsim.simulate(sysm, faults=[Broken(1), Spall(7.8e-3, 1e-3, FACE / 2, 50e-6, tooth=10)], **kw)
-    ratios = _ratios(np.asarray(a.states), np.asarray(b.states), rf.STATE_NAMES)
-    ratios.update(_ratios(np.asarray(a.friction_force)[:, None], np.asarray(b.friction_force)[:, None], ["F_x"]))
+    ratios = compare(np.asarray(a.states), np.asarray(b.states), rf.STATE_NAMES)
+    ratios.update(compare(np.asarray(a.friction_force)[:, None], np.asarray(b.friction_force)[:, None], ["F_x"]))
     assert max(ratios.values()) < 1e-6, ratios
 
 
@@ -359,8 +316,8 @@ def test_refcheck_strip_and_aggregate_paths_agree():
     a = rf.reference_faults_inputs(path="aggregate", **kw)
     b = rf.reference_faults_inputs(path="strips", **kw)
     assert a.contact_lost and b.contact_lost and not a.events
-    ratios = _ratios(b.states, a.states, rf.STATE_NAMES)
-    ratios.update(_ratios(b.accelerations, a.accelerations, rf.ACC_NAMES))
+    ratios = compare(b.states, a.states, rf.STATE_NAMES)
+    ratios.update(compare(b.accelerations, a.accelerations, rf.ACC_NAMES))
     assert max(ratios.values()) < 1e-8, ratios
     np.testing.assert_allclose(b.mesh_stiffness, a.mesh_stiffness, rtol=1e-13)
     assert np.any(a.mesh_stiffness == 0.0)
