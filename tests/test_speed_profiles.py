@@ -2,12 +2,13 @@
 its exact inverse, constant speed bit for bit today's record, a run-up whose mesh line
 follows the speed, the feed-forward, the tachometer, and bad input."""
 import math
+import warnings
 
 import numpy as np
 import pytest
 
 import gearsim
-from gearsim.errors import ParameterError, ParameterTypeError
+from gearsim.errors import ParameterError, ParameterTypeError, ValidityWarning
 
 W = 2 * math.pi / 60  # rad/s per rev/min
 PAPER = gearsim.System.paper()
@@ -173,7 +174,9 @@ def test_stiffness_jumps_at_the_inverse_of_the_nominal_angle(system):
     §5): every jump of the sampled K lies between the two samples around a predicted time, and
     every predicted time in the record has its jump (aggregate and per-pair paths)."""
     profile = gearsim.SpeedProfile.sinusoidal(1800, 900, 15.0)
-    r = gearsim.simulate(system, duration=0.05, fs=40000.0, speed=profile, outputs=("mesh_stiffness",))
+    # a steep swing on purpose (many jumps at unevenly spaced times): 1.4 x the motor torque
+    with pytest.warns(ValidityWarning, match="nominal mesh force reverses"):
+        r = gearsim.simulate(system, duration=0.05, fs=40000.0, speed=profile, outputs=("mesh_stiffness",))
     eps = system.pair.contact_ratio
     mesh = 2 * np.pi / 25
     last = profile.angle(r.t[-1]) / mesh
@@ -270,3 +273,82 @@ def test_unknown_kind_and_sampling_of_the_fastest_mesh():
     # a run-up to 6000 rev/min meshes at 2500 Hz: 4 kHz sampling is too slow
     with pytest.raises(ParameterError, match="fs = 4000.0 is out of range"):
         gearsim.simulate(PAPER, duration=0.01, fs=4000.0, speed=gearsim.SpeedProfile.ramp(600, 6000, 1.0))
+
+
+# --- the Response's system at the profile's speed, and the inertial-torque warning ---------
+
+def test_the_response_system_carries_the_profile_start_speed(tmp_path):
+    """The run ignores system.pinion_speed under a profile; Response.system reports the speed
+    at t = 0 (mesh frequency, rotation frequencies), and the record reruns bit for bit."""
+    s = PAPER.replace(pinion_rpm=1500.0)
+    ramp = gearsim.SpeedProfile.ramp(600, 3000, 2.0)
+    r = gearsim.simulate(s, duration=0.02, speed=ramp)
+    assert r.system.pinion_speed == 600 * W and r.system.mesh_frequency == pytest.approx(250.0, rel=1e-14)
+    assert r.system.replace(pinion_rpm=1500.0) == s  # nothing else changed
+    at_600 = gearsim.simulate(PAPER.replace(pinion_rpm=600.0), duration=0.02, speed=ramp)
+    assert np.array_equal(r.states, at_600.states) and r.system == at_600.system
+    back = gearsim.load(r.save(tmp_path / "ramp.npz"))
+    assert back.system == r.system and np.array_equal(back.states, r.states)
+    again = gearsim.simulate(**back.rerun_arguments())
+    assert np.array_equal(again.states, r.states) and np.array_equal(again.mesh_force, r.mesh_force)
+    # a constant profile at another speed is that speed: the system says so
+    c = gearsim.simulate(s, duration=0.02, speed=gearsim.SpeedProfile.constant(3000))
+    plain = gearsim.simulate(PAPER.replace(pinion_rpm=3000.0), duration=0.02)
+    assert c.system == plain.system and c.system.mesh_frequency == 1250.0
+    assert np.array_equal(c.states, plain.states)
+    # simulate_many returns the same records and systems; without a profile the system is the input
+    (many,) = gearsim.simulate_many([dict(system=s, duration=0.02, speed=ramp)])
+    assert many.system == r.system and np.array_equal(many.states, r.states)
+    assert gearsim.simulate(s, duration=0.002).system is s
+
+
+def steepest(profile):
+    """|dOmega/dt| at its largest (rad/s^2), from the speed on a fine grid."""
+    t = np.linspace(0.0, 0.2, 200001)
+    return float(np.max(np.abs(np.diff(profile.omega(t)) / np.diff(t))))
+
+
+WHEEL_SIDE = (25 / 30) ** 2 * (PAPER.wheel_inertia + PAPER.load_inertia)  # kg m^2 at the pinion
+
+
+@pytest.mark.parametrize("profile", [
+    gearsim.SpeedProfile.ramp(600, 3000, 0.05),
+    gearsim.SpeedProfile.sinusoidal(2400, 600, 10.0),
+    gearsim.SpeedProfile.table([0, 0.01, 0.05], [2400, 2500, 900]),
+])
+def test_the_steepest_rate_is_the_profile_s(profile):
+    assert profile._max_rate() == pytest.approx(steepest(profile), rel=1e-4)
+
+
+def test_a_profile_asking_more_torque_than_the_motor_warns_naming_the_numbers():
+    # the trial's sinusoid: 1.316e5 rad/s^2, 430 N m on the wheel side, 21.5 x the 20 N m
+    sine = gearsim.SpeedProfile.sinusoidal(1500, 200, 1000.0)
+    torque = WHEEL_SIDE * 2 * np.pi * 1000 * 200 * W
+    with pytest.warns(ValidityWarning) as record:
+        gearsim.simulate(PAPER, duration=0.002, fs=100000.0, speed=sine, outputs=("y_p",))
+    (message,) = [str(w.message) for w in record]
+    assert message.startswith("speed = SpeedProfile(kind='sinusoidal', rpm=(1500.0, 200.0)")
+    assert f"{torque:.4g} N m" in message and f"{torque / 20:.3g} times motor_torque = 20.0 N m" in message
+    assert "mesh force reverses" in message and "1008 N m" in message  # the motor's feed-forward, I_tot x rate
+    # simulate_many (and the sweep, through the same preparation) meets the same check
+    with pytest.warns(ValidityWarning, match="mesh force reverses"):
+        gearsim.simulate_many([dict(system=PAPER, duration=0.002, fs=100000.0, speed=sine, outputs=("y_p",))])
+
+
+@pytest.mark.parametrize("factor, warns", [(0.99, False), (1.01, True)])
+def test_the_warning_starts_at_the_motor_torque(factor, warns):
+    # a ramp whose wheel side needs factor x the motor torque; a heavier motor torque moves the bound
+    rate = factor * PAPER.motor_torque / WHEEL_SIDE
+    ramp = gearsim.SpeedProfile.ramp(1200, 1200 + rate * 0.05 / W, 0.05)
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        gearsim.simulate(PAPER, duration=0.002, fs=40000.0, speed=ramp, outputs=("y_p",))
+        gearsim.simulate(PAPER.replace(motor_torque=2 * PAPER.motor_torque), duration=0.002, fs=40000.0, speed=ramp,
+                         outputs=("y_p",))
+    assert [issubclass(w.category, ValidityWarning) for w in record] == ([True] if warns else [])
+    # falling at the same rate is as implausible as rising
+    down = gearsim.SpeedProfile.ramp(ramp.rpm[1], 1200, 0.05)
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        gearsim.simulate(PAPER, duration=0.002, fs=40000.0, speed=down, outputs=("y_p",))
+    assert len(record) == int(warns)

@@ -158,7 +158,7 @@ def test_it_rides_on_a_speed_profile():
     ({}, {}),
     ({"friction_coefficient": 0.05, "backlash": 10e-6}, {}),
     ({"transmission_error": ((0.5e-6, 1, 0.3),)}, {}),  # the per-pair contact path
-    ({}, {"speed": gearsim.SpeedProfile.ramp(1200, 2400, 0.01)}),
+    ({}, {"speed": gearsim.SpeedProfile.ramp(1200, 2400, 0.05)}),  # 0.01 s would ask 2 x the motor torque
 ])
 def test_no_fluctuation_is_todays_run_bit_for_bit(changes, kwargs):
     s = PAPER.replace(**changes)

@@ -48,12 +48,13 @@ def _jobs(cases: Iterable[Mapping[str, Any]]) -> list[Any]:
     return jobs
 
 
-def _run(jobs: list[Any], n_threads: int | None) -> list[Response | BaseException]:
-    """Responses in case order, or the exception of each failed case (not raised)."""
+def _run(jobs: list[Any], n_threads: int | None, at_start_speed: bool = False) -> list[Response | BaseException]:
+    """Responses in case order, or the exception of each failed case (not raised);
+    ``at_start_speed`` as for ``_Job.finish``."""
     if not jobs:
         return []
     raw = _core.simulate_many(jobs, n_threads)
-    return [r if isinstance(r, BaseException) else j.finish(r) for j, r in zip(jobs, raw)]
+    return [r if isinstance(r, BaseException) else j.finish(r, at_start_speed) for j, r in zip(jobs, raw)]
 
 
 def simulate_many(cases: Iterable[Mapping[str, Any]], *, n_threads: int | None = None) -> list[Response]:
@@ -96,7 +97,7 @@ def simulate_many(cases: Iterable[Mapping[str, Any]], *, n_threads: int | None =
     True
     """
     threads = None if n_threads is None else v.integer("n_threads", n_threads, 1)
-    out = _run(_jobs(cases), threads)
+    out = _run(_jobs(cases), threads, at_start_speed=True)
     for i, r in enumerate(out):
         if isinstance(r, BaseException):
             raise _with_case(r, i) from r

@@ -112,9 +112,11 @@ class Response:
         Normal mesh force N = K f(u) + C u' (N; see :attr:`mesh_force`: it can be negative)
         and total friction force on the pinion along x (N).
     mesh_stiffness : ndarray
-        K_t at the samples (N/m).
+        The mesh stiffness at the samples (N/m); see :attr:`mesh_stiffness`.
     system, crack, fs, method, rtol, atol
-        The inputs (``system`` with the ``friction`` and ``backlash`` overrides applied).
+        The inputs: ``system`` with the ``friction`` and ``backlash`` overrides applied and,
+        for a run with a ``speed`` profile, the profile's speed at t = 0 as its
+        ``pinion_speed`` (the run ignores the system's own; docs/dynamics.md §16).
     initial_state : ndarray, shape (16,)
         The state at t = 0: the static-equilibrium start (docs/dynamics.md §10), with a
         ``torque_fluctuation`` plus its rigid-body start (§17), or the ``initial_state`` given.
@@ -208,7 +210,16 @@ class Response:
 
     @property
     def mesh_stiffness(self) -> np.ndarray:
-        """K_t at the samples (N/m)."""
+        """The mesh stiffness at the samples (N/m).
+
+        With ideal teeth (no relief, manufacturing errors, imposed transmission error or
+        spall: the aggregate model, docs/dynamics.md §8) it is K(t), the sum over the pairs
+        in their contact windows, which :func:`gearsim.mesh_stiffness` gives at the same
+        pinion angles; a crack, a chipped or a broken tooth scale it there. With per-pair
+        contact (docs/real_gears.md §2) it is the stiffness of the pairs, or strips of a
+        pitted pair, in contact at that instant: it drops below K(t) while a pair stands
+        open, and is 0 while every pair is open, so a zero there is no sign of a fault by
+        itself."""
         return self._array("mesh_stiffness")
 
     @property

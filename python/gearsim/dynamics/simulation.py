@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -10,7 +11,7 @@ import numpy as np
 
 from .. import _core, _memory
 from .. import _validate as v
-from ..errors import ParameterError, ParameterTypeError
+from ..errors import ParameterError, ParameterTypeError, ValidityWarning
 from ..stiffness.crack import Crack
 from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall, split_faults
 from ..stiffness.geometry import Gear
@@ -133,7 +134,17 @@ def simulate(
         accelerates the drive line (docs/dynamics.md §16), a ``system.torque_fluctuation`` on
         top (§17). ``fs`` must then be at least twice
         the highest mesh frequency. None (default), or a constant profile at the system's
-        speed, gives bit for bit the constant-speed record.
+        speed, gives bit for bit the constant-speed record. The run does not use
+        ``system.pinion_speed``: the model's constant speed (its period averages, its start
+        state) is the profile's speed at t = 0, and the returned ``Response.system`` carries
+        that speed (``pinion_rpm`` = ``speed.initial_rpm``), so that its ``mesh_frequency``
+        and rotation frequencies are those at the start of the run. A profile whose
+        steepest change of speed asks the wheel side for more torque than the motor gives,
+        rho^2 (J_g + J_l) max|dOmega/dt| > ``motor_torque`` (rho = Z1 / Z2, the wheel and
+        load inertias referred to the pinion), gets a
+        :class:`~gearsim.errors.ValidityWarning`: the nominal mesh force
+        (T_m + rho^2 (J_g + J_l) dOmega/dt) / R_bp then reverses while the speed falls and
+        more than doubles while it rises (docs/dynamics.md §16).
 
     Returns
     -------
@@ -159,7 +170,45 @@ def simulate(
     """
     job = _prepare(system, duration, fs, crack, friction, backlash, rtol, atol, output, transient, method, max_steps,
                    initial_state, outputs, speed, faults)
-    return job.finish(_core.simulate(job))
+    return job.finish(_core.simulate(job), at_start_speed=True)
+
+
+#: The wheel side's inertial torque rho^2 (J_g + J_l) max|dOmega/dt| a speed profile may ask
+#: for, as a multiple of the motor torque, before :func:`simulate` warns. At 1 the nominal
+#: mesh force (T_m + rho^2 (J_g + J_l) dOmega/dt) / R_bp reaches 0 at the steepest fall of the
+#: speed (twice its constant-speed value at the steepest rise): beyond it the teeth are driven
+#: on their back flanks, which a speed input seldom means (rad/s^2 for rev/min per s, or a
+#: frequency in rad/s, make the rate 10 to 60 times too large).
+_INERTIAL_TORQUE_MAX = 1.0
+
+
+def _speed_warnings(system: System, speed: SpeedProfile) -> list[str]:
+    """The warning for a profile whose inertial torque exceeds :data:`_INERTIAL_TORQUE_MAX`
+    times ``system.motor_torque`` (none otherwise)."""
+    rate = speed._max_rate()
+    rho = system.pair.pinion.teeth / system.pair.wheel.teeth
+    wheel_side = rho * rho * (system.wheel_inertia + system.load_inertia)
+    torque = wheel_side * rate
+    if not torque > _INERTIAL_TORQUE_MAX * system.motor_torque:
+        return []
+    drive_line = system.motor_inertia + system.pinion_inertia + wheel_side
+    return [f"speed = {speed!r} changes the speed at up to {rate:.4g} rad/s^2: the wheel side's inertial torque "
+            f"{torque:.4g} N m (rho^2 (J_g + J_l) = {wheel_side:.4g} kg m^2 times that rate) is "
+            f"{torque / system.motor_torque:.3g} times motor_torque = {system.motor_torque} N m (more than "
+            f"{_INERTIAL_TORQUE_MAX:g}), so the nominal mesh force reverses while the speed falls and more than doubles "
+            f"while it rises, and the motor feeds forward up to {drive_line * rate:.4g} N m (the drive line's "
+            f"{drive_line:.4g} kg m^2); are the speeds in rev/min and the times in s, the frequency in Hz?"]
+
+
+def _at_start_speed(system: System, speed: SpeedProfile | None) -> System:
+    """``system`` at the profile's speed at t = 0, the speed the run used (itself without a
+    profile, or when it has that speed already)."""
+    if speed is None or system.pinion_speed == speed.initial_rpm * 2.0 * math.pi / 60.0:
+        return system
+    with warnings.catch_warnings():
+        # the system was warned about when it was built; the profile's speeds are the run's
+        warnings.simplefilter("ignore", ValidityWarning)
+        return system.replace(pinion_rpm=speed.initial_rpm)
 
 
 @dataclass(frozen=True)
@@ -212,11 +261,15 @@ class _Job:
     def wheel(self) -> Gear:
         return self.system.pair.wheel
 
-    def finish(self, out: dict[str, Any]) -> Response:
+    def finish(self, out: dict[str, Any], at_start_speed: bool = False) -> Response:
+        """The Response of the core's output ``out``; ``at_start_speed``: its ``system`` at
+        the speed profile's starting speed (what :func:`simulate` returns), else the job's
+        system as it is (a sweep's, whose features use the speed it was given)."""
         if self.output == "measured":
             out = _decimate(out, self)
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
-        return Response(system=self.system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
+        system = _at_start_speed(self.system, self.speed) if at_start_speed else self.system
+        return Response(system=system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
                         outputs=None if self.kept is None else self.kept.names, output=self.output,
                         arrays=arrays, speed=self.speed, faults=self.faults, **out)
 
@@ -261,6 +314,8 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
     f_mesh = system.mesh_frequency if speed is None else system.pair.mesh_frequency(speed.max_rpm)
     if fs < 2 * f_mesh:
         raise ParameterError(f"fs = {fs} is out of range: fs >= 2 x mesh frequency = {2 * f_mesh} Hz")
+    if speed is not None:
+        v.warn_validity(_speed_warnings(system, speed))
     transient = v.real("transient", transient, "a time >= 0 (s)")
     if transient < 0:
         raise ParameterError(f"transient = {transient} is out of range: a time >= 0 (s)")

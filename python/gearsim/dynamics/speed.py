@@ -72,7 +72,23 @@ class SpeedProfile:
     @classmethod
     def ramp(cls, start_rpm: float, end_rpm: float, duration: float) -> SpeedProfile:
         """Linear from ``start_rpm`` to ``end_rpm`` (rev/min) over ``duration`` (s), then
-        ``end_rpm`` held."""
+        ``end_rpm`` held.
+
+        The ramp starts at t = 0, the start of the run, not of the record: with
+        ``simulate(..., transient=T)`` its first T seconds (and the start transient) are
+        discarded, so the record begins above ``start_rpm`` and, unless ``duration`` covers
+        ``T`` plus the record, ends at ``end_rpm`` held. This differs from a sweep case's
+        ``speed_profile="ramp"``, which runs from ``start_rpm`` at the first sample of the
+        record to ``end_rpm`` at its last, the same line extended back over the transient
+        (:func:`gearsim.sweep`).
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> ramp = gearsim.SpeedProfile.ramp(600, 2400, 1.0)
+        >>> [round(float(ramp.omega(t)) * 30 / 3.141592653589793, 6) for t in (0.0, 0.5, 2.0)]  # rev/min
+        [600.0, 1500.0, 2400.0]
+        """
         return cls("ramp", (v.number("start_rpm", start_rpm), v.number("end_rpm", end_rpm)),
                    (v.number("duration", duration),))
 
@@ -91,8 +107,9 @@ class SpeedProfile:
 
     @property
     def initial_rpm(self) -> float:
-        """The speed at t = 0 (rev/min)."""
-        return float(self.omega(0.0)) * 30.0 / math.pi
+        """The speed at t = 0 (rev/min): the first of :attr:`rpm` for every kind (the
+        sinusoid starts at its mean), exactly as given."""
+        return self.rpm[0]
 
     @property
     def max_rpm(self) -> float:
@@ -100,6 +117,20 @@ class SpeedProfile:
         if self.kind == "sinusoidal":
             return self.rpm[0] + self.rpm[1]
         return max(self.rpm)
+
+    def _max_rate(self) -> float:
+        """The largest |dOmega/dt| of the profile (rad/s^2), closed form: 0 at constant
+        speed, the slope of a ramp or of the steepest piece of a table, 2 pi f times the
+        amplitude of a sinusoid."""
+        per_rpm = 2.0 * math.pi / 60.0
+        if self.kind == "ramp":
+            return abs(self.rpm[1] - self.rpm[0]) * per_rpm / self.times[0]
+        if self.kind == "sinusoidal":
+            return 2.0 * math.pi * self.frequency * self.rpm[1] * per_rpm
+        if self.kind == "table" and len(self.rpm) > 1:
+            return max(abs(b - a) / (tb - ta) for a, b, ta, tb in
+                       zip(self.rpm, self.rpm[1:], self.times, self.times[1:])) * per_rpm
+        return 0.0
 
     def angle(self, t: Any) -> Any:
         """The nominal pinion angle Theta(t) = integral of Omega from 0 to t (rad), closed
