@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import numbers
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
@@ -15,7 +16,7 @@ from .features import Features
 from .stiffness.tooth_errors import ToothErrors
 from .sweep import sweep
 
-__all__ = ["crack_severity"]
+__all__ = ["crack_severity", "fault_kinds"]
 
 
 def _range(name: str, value: Sequence[float] | float, unit: str, lo: float = 0.0) -> tuple[float, float]:
@@ -55,18 +56,81 @@ def _grades(value: Sequence[int] | int | None) -> tuple[int, int] | None:
     return a, b
 
 
+#: The ``output=`` of :func:`gearsim.simulate`.
+_OUTPUTS = ("points", "measured")
+#: The drawn motor torque of a data set, as multiples of the base system's when not given.
+TORQUE_SCALE = (0.5, 1.5)
+
+
+def _base(base_system: System | None) -> System:
+    if base_system is None:
+        return System.paper()
+    if not isinstance(base_system, System):
+        raise ParameterTypeError(f"base_system must be a gearsim.System or None, got {type(base_system).__name__}")
+    return base_system
+
+
+def _ranges(base: System, motor_torque: Any, pinion_rpm: Any, friction: Any, noise_level: Any,
+            transfer_frequency: Any, transfer_damping: Any) -> dict[str, tuple[float, float]]:
+    """The (low, high) range of each drawn condition, in the order they are drawn."""
+    if motor_torque is None:
+        motor_torque = (TORQUE_SCALE[0] * base.motor_torque, TORQUE_SCALE[1] * base.motor_torque)
+    return {
+        "motor_torque": _range("motor_torque", motor_torque, "N m"),
+        "pinion_rpm": _range("pinion_rpm", pinion_rpm, "rev/min"),
+        "friction_coefficient": _range("friction", friction, "dimensionless"),
+        "transfer_frequency": _range("transfer_frequency", transfer_frequency, "Hz"),
+        "transfer_damping": _range("transfer_damping", transfer_damping, "dimensionless"),
+        "noise_level": _range("noise_level", noise_level, "dimensionless"),
+    }
+
+
+def _draw_conditions(rng: np.random.Generator, n: int, ranges: dict[str, tuple[float, float]],
+                     grades: tuple[int, int] | None, output: str, duration: float, fs: float,
+                     labels: Sequence[dict[str, Any]] | None = None) -> list[dict[str, Any]]:
+    """One sweep case per record: the conditions drawn uniformly in ``ranges``, a noise seed,
+    and unless ``grades`` is None an ISO 1328 class and error seed, with ``labels[i]`` after
+    the conditions (the order the cases of earlier versions had, so their stores match)."""
+    draws = {name: rng.uniform(lo, hi, size=n) for name, (lo, hi) in ranges.items()}
+    noise_seeds = rng.integers(0, 2**62, size=n)
+    # drawn after everything else: with iso_grade=None the draws above are those of before
+    if grades is not None:
+        case_grades = rng.integers(grades[0], grades[1] + 1, size=n)
+        error_seeds = rng.integers(0, 2**62, size=n)
+    cases = []
+    for i in range(n):
+        case: dict[str, Any] = {name: float(d[i]) for name, d in draws.items()}
+        if labels is not None:
+            case.update(labels[i])
+        case.update(noise_seed=int(noise_seeds[i]), duration=duration, fs=fs)
+        if grades is not None:
+            case.update(iso_grade=int(case_grades[i]), error_seed=int(error_seeds[i]))
+        if output != "points":  # the default is left out: a stored case keeps its key and parameters
+            case["output"] = output
+        cases.append(case)
+    return cases
+
+
+def _finish(ds: Any, output: str) -> Any:
+    """``output`` as an attribute of the whole data set rather than a coordinate of each case."""
+    ds = ds.drop_vars("output", errors="ignore")
+    ds.attrs["output"] = output
+    return ds
+
+
 def crack_severity(
     n_cases: int = 64,
     *,
     seed: int = 0,
     depths: Sequence[float] = (0.0, 0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3),
-    motor_torque: Sequence[float] = (10.0, 30.0),
+    motor_torque: Sequence[float] | float | None = None,
     pinion_rpm: Sequence[float] = (1500.0, 3000.0),
     friction: Sequence[float] = (0.0, 0.08),
     noise_level: Sequence[float] = (0.0, 0.3),
     transfer_frequency: Sequence[float] = (2500.0, 6000.0),
     transfer_damping: Sequence[float] = (0.02, 0.1),
     iso_grade: Sequence[int] | int | None = 6,
+    output: str = "points",
     duration: float = 0.1,
     fs: float = 20000.0,
     base_system: System | None = None,
@@ -100,8 +164,12 @@ def crack_severity(
         Seed of every random draw.
     depths : sequence of float
         Crack depth of each severity class (m, along the crack from the root; 0 is healthy).
-    motor_torque, pinion_rpm, friction : (low, high) or float
-        Ranges of the motor torque (N m), pinion speed (rev/min) and friction coefficient; one number fixes the condition.
+    motor_torque : (low, high), float or None
+        Range of the motor torque (N m); default None: 0.5 to 1.5 times
+        ``base_system.motor_torque`` (10-30 N m for the paper's 20 N m), so that a heavily
+        loaded base system keeps its load.
+    pinion_rpm, friction : (low, high) or float
+        Ranges of the pinion speed (rev/min) and friction coefficient; one number fixes the condition.
     noise_level : (low, high) or float
         Range of the noise RMS over the RMS of the filtered signal.
     transfer_frequency, transfer_damping : (low, high) or float
@@ -114,6 +182,11 @@ def crack_severity(
         loads, so teeth separate once per revolution (``contact_lost``). None: the gears of
         ``base_system`` as they are (ideal teeth for :meth:`System.paper`), the data set of
         gearsim before manufacturing errors, record for record.
+    output : {"points", "measured"}
+        How the records are sampled (``output=`` of :func:`gearsim.simulate`); default
+        ``"points"``, the data sets of earlier versions bit for bit. ``"measured"`` is the
+        better choice for a new data set: point samples fold the mesh harmonics above fs/2
+        into the band, onto the shaft-order sidebands when fs / f_pinion is a whole number.
     duration, fs : float
         Record length (s; at least one pinion revolution at the lowest speed) and sampling
         frequency (Hz).
@@ -143,7 +216,7 @@ def crack_severity(
         - one variable per feature (see :class:`gearsim.Features`), ``solver``,
           ``contact_lost``, ``back_contact``;
         - attributes: ``depths`` (m), ``seed``, ``iso_grade`` (the (low, high) classes,
-          absent when None), ``features``, ``base_system`` (JSON).
+          absent when None), ``output``, ``features``, ``base_system`` (JSON).
 
     Examples
     --------
@@ -164,35 +237,222 @@ def crack_severity(
     depth_list = [v.real("depths", d, "crack depths >= 0 (m)") for d in depths]
     if not depth_list or min(depth_list) < 0:
         raise ParameterError(f"depths = {list(depths)!r} is out of range: one or more crack depths >= 0 (m)")
-    ranges = {
-        "motor_torque": _range("motor_torque", motor_torque, "N m"),
-        "pinion_rpm": _range("pinion_rpm", pinion_rpm, "rev/min"),
-        "friction_coefficient": _range("friction", friction, "dimensionless"),
-        "transfer_frequency": _range("transfer_frequency", transfer_frequency, "Hz"),
-        "transfer_damping": _range("transfer_damping", transfer_damping, "dimensionless"),
-        "noise_level": _range("noise_level", noise_level, "dimensionless"),
-    }
+    base = _base(base_system)
+    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
     grades = _grades(iso_grade)
+    v.choice("output", output, _OUTPUTS)
     # balanced classes: each severity n / k times (the first n % k classes once more), shuffled
     severity = rng.permutation(np.arange(n) % len(depth_list))
-    draws = {name: rng.uniform(lo, hi, size=n) for name, (lo, hi) in ranges.items()}
-    noise_seeds = rng.integers(0, 2**62, size=n)
-    # drawn after everything else: with iso_grade=None the draws above are those of before
-    if grades is not None:
-        case_grades = rng.integers(grades[0], grades[1] + 1, size=n)
-        error_seeds = rng.integers(0, 2**62, size=n)
-    cases = []
-    for i in range(n):
-        case: dict[str, Any] = {name: float(d[i]) for name, d in draws.items()}
-        case.update(crack_depth=depth_list[severity[i]], noise_seed=int(noise_seeds[i]), duration=duration, fs=fs)
-        if grades is not None:
-            case.update(iso_grade=int(case_grades[i]), error_seed=int(error_seeds[i]))
-        cases.append(case)
-    base = System.paper() if base_system is None else base_system
+    cases = _draw_conditions(rng, n, ranges, grades, output, duration, fs,
+                             [{"crack_depth": depth_list[k]} for k in severity])
     ds = sweep(base, cases, features=features, keep_signals=keep_signals, client=client, map=map, store=store,
                batch_size=batch_size, progress=progress)
+    ds = _finish(ds, output)
     ds = ds.assign_coords(severity=("case", severity[ds.case.values].astype(np.int64)))
     ds.attrs.update(depths=list(depth_list), seed=int(seed))
+    if grades is not None:
+        ds.attrs["iso_grade"] = list(grades)
+    return ds
+
+
+#: The classes of :func:`fault_kinds`, in label order.
+KINDS = ("healthy", "crack", "spall", "chipped_tooth", "broken_tooth")
+#: The fault sizes :func:`fault_kinds` draws, uniformly in (low, high) times the pinion's
+#: module (``spall_width``: times the face width in contact).
+FAULT_SIZES = {
+    "crack_depth": (0.25, 1.0),
+    "spall_length": (0.2, 0.75),
+    "spall_width": (0.2, 0.6),
+    "spall_depth": (0.005, 0.025),
+    "chip_height": (0.1, 0.5),
+}
+#: The sweep parameters each class sets besides its tooth (crack_depth and the crack's tooth
+#: for a crack, the fault's kind and sizes for the others).
+_KIND_SIZES = {"healthy": (), "crack": ("crack_depth",),
+               "spall": ("spall_position", "spall_length", "spall_width", "spall_depth"),
+               "chipped_tooth": ("chip_height",), "broken_tooth": ()}
+
+
+def _kinds(kinds: Any) -> tuple[str, ...]:
+    if isinstance(kinds, str):
+        kinds = (kinds,)
+    if isinstance(kinds, (bytes, dict)) or not isinstance(kinds, Sequence):
+        raise ParameterTypeError(f"kinds must be a sequence of fault classes from {', '.join(KINDS)}, got {kinds!r}")
+    out = tuple(v.choice("kinds", k, KINDS) for k in kinds)
+    if not out or len(set(out)) != len(out):
+        raise ParameterError(f"kinds = {list(kinds)!r} is out of range: one or more of {', '.join(KINDS)}, each once")
+    return out
+
+
+def fault_kinds(
+    n_cases: int = 64,
+    *,
+    seed: int = 0,
+    kinds: Sequence[str] = KINDS,
+    motor_torque: Sequence[float] | float | None = None,
+    pinion_rpm: Sequence[float] | float = (1500.0, 3000.0),
+    friction: Sequence[float] | float = (0.0, 0.08),
+    noise_level: Sequence[float] | float = (0.0, 0.3),
+    transfer_frequency: Sequence[float] | float = (2500.0, 6000.0),
+    transfer_damping: Sequence[float] | float = (0.02, 0.1),
+    iso_grade: Sequence[int] | int | None = 6,
+    output: str = "measured",
+    duration: float = 0.1,
+    fs: float = 20000.0,
+    base_system: System | None = None,
+    features: Features | None = None,
+    keep_signals: bool = True,
+    client: Any = None,
+    map: Callable[..., Iterable[Any]] | None = None,
+    store: str | None = None,
+    batch_size: int = 16,
+    progress: bool = True,
+) -> Any:
+    """A labelled fault-classification data set: healthy pairs and pairs with a root crack, a
+    spall, a chipped or a broken tooth, at random operating points, manufacturing errors,
+    transfer paths and noise.
+
+    Each case draws, from ``numpy.random.default_rng(seed)``, its class (the classes appear
+    equally often, in random order), then the conditions exactly as
+    :func:`crack_severity` does (motor torque, pinion speed, friction coefficient, transfer
+    path, noise level and seed, ISO 1328 class and error seed: no two gear pairs are alike
+    and a healthy record is not an ideal one), then the pinion tooth that carries the fault,
+    uniformly among its teeth, and the fault's size, uniformly within :data:`FAULT_SIZES`
+    scaled to the base pair (m is the pinion's module, L the face width in contact):
+
+    - ``crack``: a root crack (:class:`gearsim.Crack`, 45 deg) of depth 0.25-1.0 m (0.5-2 mm
+      on the paper's 2 mm teeth, the range of :func:`crack_severity`);
+    - ``spall``: a pit (:class:`gearsim.Spall`) 0.2-0.75 m long along the line of action,
+      0.2-0.6 L wide and 0.005-0.025 m deep (10-50 um on 2 mm teeth), placed uniformly
+      on the tooth's path of contact;
+    - ``chipped_tooth``: the tip broken off 0.1-0.5 m down (:class:`gearsim.ChippedTooth`);
+    - ``broken_tooth``: the whole tooth (:class:`gearsim.BrokenTooth`), no size.
+
+    The same arguments give the same data set, bit for bit; with ``store=`` an interrupted
+    build resumes (see :func:`gearsim.sweep`).
+
+    Parameters
+    ----------
+    n_cases : int
+        Number of records.
+    seed : int
+        Seed of every random draw.
+    kinds : sequence of str
+        The classes, a subset of :data:`KINDS` (``"healthy"``, ``"crack"``, ``"spall"``,
+        ``"chipped_tooth"``, ``"broken_tooth"``), each once; ``label`` indexes this sequence.
+    motor_torque : (low, high), float or None
+        Range of the motor torque (N m); default 0.5 to 1.5 times ``base_system.motor_torque``.
+    pinion_rpm, friction : (low, high) or float
+        Ranges of the pinion speed (rev/min) and friction coefficient; one number fixes the
+        condition.
+    noise_level : (low, high) or float
+        Range of the noise RMS over the RMS of the filtered signal.
+    transfer_frequency, transfer_damping : (low, high) or float
+        Ranges of the transfer-path resonance (Hz, below fs/2) and its damping ratio.
+    iso_grade : int, (low, high) or None
+        ISO 1328-1:2013 class of both gears, default 6, or a range drawn per case; None: the
+        gears of ``base_system`` as they are (see :func:`crack_severity`).
+    output : {"measured", "points"}
+        How the records are sampled (``output=`` of :func:`gearsim.simulate`); default
+        ``"measured"``: point samples fold the mesh harmonics above fs/2 into the band, onto
+        the shaft-order sidebands a fault shows when fs / f_pinion is a whole number.
+    duration, fs : float
+        Record length (s; at least one pinion revolution at the lowest speed) and sampling
+        frequency (Hz).
+    base_system : System, optional
+        Everything not drawn; default :meth:`System.paper`. The fault sizes scale with its
+        pinion's module and its face width.
+    features : Features, optional
+        Features of the measured pinion acceleration; default every indicator.
+    keep_signals : bool
+        Keep the measured records (``signal``), default True.
+    client, map, store, batch_size, progress
+        As in :func:`gearsim.sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Schema, all along ``case`` (0 .. n_cases-1):
+
+        - labels (coordinates): ``kind`` (str, one of ``kinds``), ``label`` (int, index into
+          ``kinds``), ``faulty`` (bool), ``tooth`` (int, the pinion tooth at fault; -1 for a
+          healthy record);
+        - fault sizes (coordinates, m; NaN where the class has none): ``crack_depth`` (0
+          without a crack), ``spall_position`` (start of the pit, m from N1 along the line of
+          action), ``spall_length``, ``spall_width``, ``spall_depth``, ``chip_height``; also
+          ``fault`` and ``cracked`` as :func:`gearsim.sweep` sets them;
+        - drawn conditions, ``signal``, features, ``solver``, ``contact_lost``,
+          ``back_contact``: as in :func:`crack_severity`;
+        - attributes: ``kinds``, ``fault_sizes`` (each size's (low, high) in m for this pair,
+          JSON), ``seed``, ``iso_grade`` (absent when None), ``output``, ``features``,
+          ``base_system`` (JSON).
+
+    Raises
+    ------
+    gearsim.errors.ParameterError, ParameterTypeError
+        Before anything runs: a bad count, seed, class, range or option.
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> ds = gearsim.datasets.fault_kinds(5, seed=1, pinion_rpm=(2400, 3000), duration=0.03,
+    ...                                   features=gearsim.Features(indicators=("rms",)), progress=False)
+    >>> sorted(ds.kind.values.tolist())
+    ['broken_tooth', 'chipped_tooth', 'crack', 'healthy', 'spall']
+    >>> ds.signal.shape, ds.attrs["output"]
+    ((5, 600), 'measured')
+    """
+    n = v.integer("n_cases", n_cases, 1)
+    rng = np.random.default_rng(v.integer("seed", seed, 0))
+    classes = _kinds(kinds)
+    base = _base(base_system)
+    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
+    grades = _grades(iso_grade)
+    v.choice("output", output, _OUTPUTS)
+    pair = base.pair
+    module = pair.pinion.module
+    contact_width = min(pair.pinion.face_width, pair.wheel.face_width)
+    sizes = {name: (lo * (contact_width if name == "spall_width" else module),
+                    hi * (contact_width if name == "spall_width" else module)) for name, (lo, hi) in FAULT_SIZES.items()}
+    # balanced classes, as the severities of crack_severity
+    label = rng.permutation(np.arange(n) % len(classes))
+    cases = _draw_conditions(rng, n, ranges, grades, output, duration, fs)
+    # the faults after every condition, all drawn for every case (whatever its class), so a
+    # case's tooth and sizes do not depend on the classes of the others
+    teeth = rng.integers(0, pair.pinion.teeth, size=n)
+    drawn = {name: rng.uniform(lo, hi, size=n) for name, (lo, hi) in sizes.items()}
+    place = rng.uniform(0.0, 1.0, size=n)
+    # the pit lies on the path of contact, a nanometre short of its end against round-off
+    start, end = pair.contact_start, pair.contact_end
+    position = start + place * (end - start - drawn["spall_length"] - 1e-9)
+    for i, case in enumerate(cases):
+        kind = classes[label[i]]
+        if kind == "crack":
+            case.update(crack_depth=float(drawn["crack_depth"][i]), crack_tooth=int(teeth[i]))
+        elif kind != "healthy":
+            case.update(fault=kind, fault_tooth=int(teeth[i]))
+            if kind == "spall":
+                case.update(spall_position=float(position[i]),
+                            **{k: float(drawn[k][i]) for k in ("spall_length", "spall_width", "spall_depth")})
+            elif kind == "chipped_tooth":
+                case["chip_height"] = float(drawn["chip_height"][i])
+    ds = sweep(base, cases, features=features, keep_signals=keep_signals, client=client, map=map, store=store,
+               batch_size=batch_size, progress=progress)
+    ds = _finish(ds, output)
+    done = label[ds.case.values]
+    kind_of = np.array(classes, dtype=str)[done]
+    tooth = np.where(kind_of == "healthy", -1, teeth[ds.case.values]).astype(np.int64)
+    # one tooth label for every class (the sweep's fault_tooth reads 0 on a healthy case)
+    ds = ds.drop_vars(["fault_tooth", "crack_tooth"], errors="ignore")
+    for name in ("crack_depth",) + _KIND_SIZES["spall"] + _KIND_SIZES["chipped_tooth"]:
+        if name not in ds.coords:  # a class left out of kinds: its sizes are NaN (0 for no crack)
+            ds = ds.assign_coords({name: ("case", np.full(ds.sizes["case"], 0.0 if name == "crack_depth" else np.nan))})
+    if "fault" not in ds.coords:
+        ds = ds.assign_coords(fault=("case", np.full(ds.sizes["case"], "none")))
+    ds = ds.assign_coords(kind=("case", kind_of), label=("case", done.astype(np.int64)),
+                          faulty=("case", kind_of != "healthy"), tooth=("case", tooth))
+    ds.attrs.update(kinds=list(classes), seed=int(seed),
+                    fault_sizes=json.dumps({k: list(r) for k, r in sizes.items()}))
     if grades is not None:
         ds.attrs["iso_grade"] = list(grades)
     return ds
