@@ -37,31 +37,62 @@ const COS: [f64; 7] = [
     1.0 / 20922789888000.0,
 ];
 
-/// (sin x, cos x), within 2 ulps of the correctly rounded values for |x| <= 1e5 (tested
-/// below against the library on a million arguments), the library's beyond.
+/// 1.5 2^52: adding and subtracting it rounds |y| < 2^51 to the nearest integer (ties to
+/// even) with two additions (`f64::round` is a library call on baseline x86-64), and leaves
+/// that integer modulo 4 in the low bits of the sum.
+const SHIFTER: f64 = 6755399441055744.0;
+
+/// (sin x, cos x) of four arguments at once, each within 2 ulps of the correctly rounded
+/// values for |x| <= 1e5 (tested below against the library on a million arguments), the
+/// library's beyond. Written lane by lane with no branch so that the compiler keeps the four
+/// in one vector register where the CPU has one (the AVX2 build of the right-hand side).
+#[inline(always)]
+pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    if !x.iter().all(|v| v.abs() <= REDUCED) {
+        let mut out = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            (out.0[i], out.1[i]) = x[i].sin_cos();
+        }
+        return out;
+    }
+    let mut s = [0.0; 4];
+    let mut c = [0.0; 4];
+    for i in 0..4 {
+        (s[i], c[i]) = reduced(x[i]);
+    }
+    (s, c)
+}
+
+/// (sin x, cos x), as one lane of `sin_cos4`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= REDUCED) {
-        return x.sin_cos();
-    }
-    let k = (x * TWO_OVER_PI).round();
+    if x.abs() <= REDUCED { reduced(x) } else { x.sin_cos() }
+}
+
+/// (sin x, cos x) for |x| <= 1e5, without a branch.
+#[inline(always)]
+fn reduced(x: f64) -> (f64, f64) {
+    let shifted = x * TWO_OVER_PI + SHIFTER;
+    let k = shifted - SHIFTER;
+    let quadrant = shifted.to_bits() & 3;
     let r = ((x - k * P1) - k * P2) - k * P3;
     let r2 = r * r;
     let mut ps = SIN[6];
     let mut pc = COS[6];
-    for i in (0..6).rev() {
-        ps = ps * r2 + SIN[i];
-        pc = pc * r2 + COS[i];
+    for j in (0..6).rev() {
+        ps = ps * r2 + SIN[j];
+        pc = pc * r2 + COS[j];
     }
-    let s = r + r * r2 * ps;
-    let c = (1.0 - 0.5 * r2) + r2 * r2 * pc;
-    match (k as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    let sr = r + r * r2 * ps;
+    let cr = (1.0 - 0.5 * r2) + r2 * r2 * pc;
+    // quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s)
+    let swap = quadrant & 1 == 1;
+    let (a, b) = if swap { (cr, sr) } else { (sr, cr) };
+    let sign_s = (quadrant >> 1) << 63;
+    let sign_c = ((quadrant + 1) >> 1 & 1) << 63;
+    (f64::from_bits(a.to_bits() ^ sign_s), f64::from_bits(b.to_bits() ^ sign_c))
 }
+
 
 #[cfg(test)]
 mod tests {
@@ -104,6 +135,12 @@ mod tests {
             assert!((a - s).abs() < 1e-15 && (b - c).abs() < 1e-15, "{x}: {a} {b}");
         }
         assert_eq!(sin_cos(1e7), 1e7f64.sin_cos());
+        let (s4, c4) = super::sin_cos4([0.3, -2.0, 1e7, 40.0]);
+        for (i, x) in [0.3f64, -2.0, 1e7, 40.0].into_iter().enumerate() {
+            let (s, c) = if x.abs() > 1e5 { x.sin_cos() } else { sin_cos(x) };
+            // one lane beyond the reduced range sends all four to the library
+            assert!((s4[i] - s).abs() <= 2.0 * f64::EPSILON && (c4[i] - c).abs() <= 2.0 * f64::EPSILON, "{x}");
+        }
         let (s, c) = sin_cos(f64::NAN);
         assert!(s.is_nan() && c.is_nan());
     }

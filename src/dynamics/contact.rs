@@ -112,12 +112,13 @@ impl PairContact {
     }
 
     /// Separation common to every pair (runout and the imposed transmission error, m) and its
-    /// rate (m/s) at nominal pinion angle theta (rad) and speed omega (rad/s).
-    #[inline]
-    fn common(&self, theta: f64, omega: f64) -> (f64, f64) {
-        let (mut e, mut de) = match &self.separation {
-            Some(s) => s.runout(theta, self.rho),
-            None => (0.0, 0.0),
+    /// rate (m/s) at nominal pinion angle theta (rad) and speed omega (rad/s), and the form
+    /// sinusoids' phases of pair slot 0 in contact at s0 (`Separation::sinusoids`).
+    #[inline(always)]
+    fn common(&self, theta: f64, omega: f64, s0: f64) -> (f64, f64, [f64; 4]) {
+        let (phases, (mut e, mut de)) = match &self.separation {
+            Some(s) => s.sinusoids(s0, theta, self.rho),
+            None => ([0.0; 4], (0.0, 0.0)),
         };
         for h in &self.transmission_error {
             let w = h.harmonic * self.z1;
@@ -125,7 +126,7 @@ impl PairContact {
             e += h.amplitude * s;
             de += h.amplitude * c * w;
         }
-        (e, de * omega)
+        (e, de * omega, phases)
     }
 
     /// Pitch part of pair slot j's separation (m), fixed while the pair meshes.
@@ -202,12 +203,11 @@ impl GearModel {
         let (theta, omega) = self.nominal(t);
         let travel = self.travel(t);
         let s_dot = self.rb_p * omega;
-        let (ec, dec) = c.common(theta, omega);
         let b = self.p.backlash;
         let u = self.r_p * z[1] - self.r_g * z[2] - z[5] + z[7];
         let du = self.r_p * z[9] - self.r_g * z[10] - z[13] + z[15];
         let s0 = self.contact_start + travel - mode.n as f64 * self.base_pitch;
-        let phases = c.separation.as_ref().map_or([0.0; 4], |sep| sep.form_phases(s0));
+        let (ec, dec, phases) = c.common(theta, omega, s0);
         for e in 0..mode.elements {
             let j = mode.parent[e] as usize;
             let s = self.contact_start + travel - (mode.n - j as i64) as f64 * self.base_pitch;

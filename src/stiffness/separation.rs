@@ -7,7 +7,7 @@
 //! along the two flanks the contact is (tip and root relief, profile deviations).
 
 use super::geometry::PairGeometry;
-use crate::trig::sin_cos;
+use crate::trig::{sin_cos, sin_cos4};
 use crate::error::{GearError, Result, real};
 use crate::options::options;
 
@@ -415,23 +415,32 @@ impl Separation {
         out
     }
 
-    /// The form sinusoids' phases of pair slot 0 in contact at `s0` (m from N1), for
-    /// `flank_at`: (sin, cos) of 2 pi cycles s_hat on the pinion, then on the wheel.
-    #[inline]
-    pub fn form_phases(&self, s0: f64) -> [f64; 4] {
+    /// The sinusoids of both gears' deviations at one instant, the four sin_cos in one call
+    /// (`trig::sin_cos4`): the form sinusoids' phases of pair slot 0 in contact at `s0` (m
+    /// from N1), for `flank_at` ((sin, cos) of 2 pi cycles s_hat on the pinion, then on the
+    /// wheel), and the runout at nominal pinion angle `theta` (rad) with rho = Z1 / Z2, as
+    /// `runout` gives it.
+    #[inline(always)]
+    pub fn sinusoids(&self, s0: f64, theta: f64, rho: f64) -> ([f64; 4], (f64, f64)) {
         let inv = 1.0 / self.path;
-        let mut out = [0.0, 1.0, 0.0, 1.0];
-        if let Some(t) = &self.pinion.errors {
-            (out[0], out[1]) = sin_cos(std::f64::consts::TAU * t.form_cycles * (s0 - self.s_a) * inv);
+        let (p, w) = (self.pinion.errors.as_ref(), self.wheel.errors.as_ref());
+        let mut x = [0.0; 4];
+        if let Some(t) = p {
+            x[0] = std::f64::consts::TAU * t.form_cycles * (s0 - self.s_a) * inv;
+            x[2] = theta + t.runout_phase;
         }
-        if let Some(t) = &self.wheel.errors {
-            (out[2], out[3]) = sin_cos(std::f64::consts::TAU * t.form_cycles * (self.s_d - s0) * inv);
+        if let Some(t) = w {
+            x[1] = std::f64::consts::TAU * t.form_cycles * (self.s_d - s0) * inv;
+            x[3] = rho * theta + t.runout_phase;
         }
-        out
+        let (sin, cos) = sin_cos4(x);
+        let (ep, ew) = (p.map_or(0.0, |t| t.runout), w.map_or(0.0, |t| t.runout));
+        let runout = (ep * sin[2] + ew * sin[3], ep * cos[2] + ew * cos[3] * rho);
+        ([sin[0], cos[0], sin[1], cos[1]], runout)
     }
 
     /// `flank_in` with the reliefs `(q, dq)` (`relief_in`) already evaluated and the form
-    /// sinusoids turned from slot 0's phases (`form_phases`) by the strip's fixed angle
+    /// sinusoids turned from slot 0's phases (`sinusoids`) by the strip's fixed angle
     /// (`strip_profile`): sin(a + c) = sin a cos c + cos a sin c, so one sin_cos per gear
     /// serves every strip. Equal to `flank_in` to round-off.
     #[inline]
@@ -581,7 +590,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         for frac in [0.0, 0.13, 0.5, 0.77, 1.0] {
             let s0 = g.contact_start + frac * pb;
-            let phases = sep.form_phases(s0);
+            let (phases, _) = sep.sinusoids(s0, 0.0, 1.0);
             for slot in 0..2 {
                 let s = s0 + slot as f64 * pb;
                 let (tp, tw) = (7 + slot, 11 + 2 * slot);
