@@ -71,7 +71,9 @@ def sweep(
       (the default: ``pinion_rpm``), ``"ramp"`` with ``start_rpm`` and ``end_rpm`` (rev/min,
       linear from the start of the record to its end, the same line extended back over the
       ``transient``; ``pinion_rpm`` is then the mean, which the features' mesh and shaft
-      orders use, and cannot be given) or ``"sinusoidal"`` with ``speed_amplitude_rpm``
+      orders use, and cannot be given; a ``SpeedProfile.ramp`` given to
+      :func:`gearsim.simulate` instead starts at t = 0 of the run, so its first
+      ``transient`` seconds fall before the record) or ``"sinusoidal"`` with ``speed_amplitude_rpm``
       (rev/min) and ``speed_frequency`` (Hz): pinion_rpm + amplitude sin(2 pi f t), t from
       the start of the run;
     - the run: ``duration`` (s, default 0.1), ``fs`` (Hz), ``transient`` (s), ``rtol``,
