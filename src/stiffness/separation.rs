@@ -337,7 +337,7 @@ impl Separation {
 
     /// Relief of both gears at contact position s (m from N1), for the reliefs in `mask`:
     /// the amount removed (m, a gap) and its derivative in s.
-    #[inline]
+    #[inline(always)]
     pub fn relief_in(&self, s: f64, mask: u8) -> (f64, f64) {
         let (p, w) = (&self.pinion.modification, &self.wheel.modification);
         let (mut e, mut de) = (0.0, 0.0);
@@ -424,6 +424,10 @@ impl Separation {
     pub fn sinusoids(&self, s0: f64, theta: f64, rho: f64) -> ([f64; 4], (f64, f64)) {
         let inv = 1.0 / self.path;
         let (p, w) = (self.pinion.errors.as_ref(), self.wheel.errors.as_ref());
+        if p.is_none() && w.is_none() {
+            // modifications only: flank_at reads no phase
+            return ([0.0, 1.0, 0.0, 1.0], (0.0, 0.0));
+        }
         let mut x = [0.0; 4];
         if let Some(t) = p {
             x[0] = std::f64::consts::TAU * t.form_cycles * (s0 - self.s_a) * inv;
