@@ -29,6 +29,10 @@ pub enum GearError {
         value: &'static str,
         reason: String,
     },
+    /// Faults that contradict each other or that the model cannot represent together, the
+    /// message naming them, their teeth and why (maps to `gearsim.errors.ParameterError`).
+    #[error("{0}")]
+    Faults(String),
     /// The two gears cannot mesh as given (maps to `gearsim.errors.GeometryError`).
     #[error("{0}")]
     Geometry(String),

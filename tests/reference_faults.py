@@ -57,7 +57,8 @@ two kernel paths equal on them instead.
 
 ``contact_lost``: some instant at which no strip is closed (an empty strip set included: a
 broken tooth alone in the mesh); aggregate path: a segment with K = 0, or the backlash region
-left. ``back_contact``: some strip on its back flank.
+left. ``back_contact``: some strip on its back flank; aggregate path without backlash (no
+events): u < 0 at a sample.
 
 The start state is taken from the Response (as reference_contact does); :func:`fault_static_state`
 gives the documented one (real_gears.md §2.5: dynamics.md §10 shifted by delta(0) - N0/K(0),
@@ -486,6 +487,9 @@ def reference_faults_aggregate(*, system, table, p, sep, t, initial_state, rtol=
                 break
     assert np.all(np.isfinite(Y)) and np.all(np.isfinite(A))
     res.mesh_deflection = rd.mesh_deflection(p, Y)
+    if region is None:
+        # no gap, no events: the back flanks carry where u < 0 (checked at the samples)
+        res.back_contact = bool((res.mesh_deflection < 0).any())
     res.mesh_force, res.friction_force, res.mesh_stiffness = D[:, 0], D[:, 1], D[:, 2]
     res.elapsed = time.perf_counter() - t0_wall
     return res

@@ -25,6 +25,10 @@ import gearsim
 import reference_contact as rc
 import reference_dynamics as rd
 
+# the cases without backlash on pitch deviations check the jammed mesh on purpose (both flanks
+# at once); simulate's warning about it is tested in test_real_gears_inputs.py
+pytestmark = pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning")
+
 TOL = 1e-6
 FS = 50000.0
 

@@ -70,6 +70,24 @@ def test_backlash_without_separation_only_shifts_the_dte():
         np.testing.assert_allclose(rb.signal(name), r0.signal(name), rtol=0, atol=1e-6 * np.ptp(r0.signal(name)))
 
 
+def test_without_backlash_the_aggregate_path_reports_back_contact_where_u_is_negative():
+    # no gap at b = 0: no events; the force K u + C u' turns tensile for u < 0 (the back flanks
+    # carry), which back_contact reports at the samples (Response docstring)
+    healthy = gearsim.simulate(PAPER, duration=0.05)
+    assert healthy.dte.min() > 0 and not healthy.back_contact and not healthy.contact_lost
+    with pytest.warns(gearsim.errors.ValidityWarning, match="the motor torque reverses"):
+        reversing = PAPER.replace(torque_fluctuation=((30.0, 400.0, 0.0),))  # 30 N m on a 20 N m mean
+    r = gearsim.simulate(reversing, duration=0.05)
+    assert r.dte.min() < 0 and r.mesh_force.min() < 0
+    assert r.back_contact and not r.contact_lost and r.stats["events"] == 0
+    # the flag needs no kept deflection
+    assert gearsim.simulate(reversing, duration=0.05, outputs=("y_p_acc",)).back_contact
+    # the same run with a gap locates the back contact as events
+    with pytest.warns(gearsim.errors.ValidityWarning, match="the motor torque reverses"):
+        gap = gearsim.simulate(reversing, duration=0.05, backlash=1e-7)
+    assert gap.back_contact and gap.contact_lost and gap.stats["events"] > 0
+
+
 def test_mesh_line_at_exactly_1000_hz_and_sidebands_only_with_a_crack():
     # one hunting period after a 0.1 s transient: 1000 Hz is bin 150, 960/1040 Hz bins 144/156
     healthy = gearsim.simulate(PAPER, duration=HUNT, transient=0.1)

@@ -1,16 +1,20 @@
 """Faults in the dynamics (docs/faults.md): properties that need no reference. The SciPy
 reference of the faulty runs is in tests/test_fault_reference.py."""
 
+import warnings
+
 import numpy as np
 import pytest
 
 import gearsim
-from gearsim.errors import ParameterError, ParameterTypeError
+from gearsim.errors import ParameterError, ParameterTypeError, ValidityWarning
 
 PAIR = gearsim.GearPair.paper()
 SYSTEM = gearsim.System.paper()
 FS = 20000.0
 Z1 = PAIR.pinion.teeth
+#: The note simulate gives with a broken tooth (docs/faults.md §10).
+FREE_FLIGHT = r"\(BrokenTooth\) leaves the mesh with no tooth pair in contact over 0\.367 of a base pitch"
 
 
 def _revolution(**kw):
@@ -33,7 +37,8 @@ def _teeth_in_mesh(t):
 
 def test_broken_tooth_has_exactly_zero_stiffness_where_it_alone_should_carry():
     healthy = _revolution()
-    broken = _revolution(faults=[gearsim.BrokenTooth(5)])
+    with pytest.warns(ValidityWarning, match=FREE_FLIGHT):
+        broken = _revolution(faults=[gearsim.BrokenTooth(5)])
     teeth = _teeth_in_mesh(broken.t)
     holds = (teeth == 5).any(axis=0)
     alone = holds & ((teeth >= 0).sum(axis=0) == 1)
@@ -83,6 +88,7 @@ def test_a_full_width_pit_opens_the_contact_and_the_teeth_strike_its_edge():
     assert np.isfinite(r.y_p_acc).all()
 
 
+@pytest.mark.filterwarnings("ignore:pinion tooth 9 \\(BrokenTooth\\) leaves the mesh:gearsim.errors.ValidityWarning")
 def test_faults_combine_with_a_crack_and_go_through_simulate_many():
     crack = gearsim.Crack(1e-3, tooth=2)
     a = gearsim.simulate(SYSTEM, duration=0.01, faults=[crack, gearsim.BrokenTooth(9)])
@@ -116,4 +122,32 @@ def test_bad_faults_in_simulate():
         gearsim.simulate(SYSTEM.replace(deadzone_on="torsional"), duration=0.001,
                          faults=[gearsim.Spall(7.5e-3, 1e-3, 1e-2, 1e-5)])
     # a chip or a broken tooth keeps the aggregate path, so the paper's form takes them
-    gearsim.simulate(SYSTEM.replace(deadzone_on="torsional"), duration=0.001, faults=[gearsim.BrokenTooth(1)])
+    with pytest.warns(ValidityWarning, match=FREE_FLIGHT):
+        gearsim.simulate(SYSTEM.replace(deadzone_on="torsional"), duration=0.001, faults=[gearsim.BrokenTooth(1)])
+    # fault sets the model cannot represent (docs/faults.md §4), refused before the run
+    with pytest.raises(ParameterError, match=r"^faults leave the mesh with no tooth pair in contact over 1\.37 base"):
+        gearsim.simulate(SYSTEM, duration=0.001, faults=[gearsim.BrokenTooth(5), gearsim.BrokenTooth(6)])
+    with pytest.raises(ParameterError, match=r"^faults leave no tooth pair that can carry"):
+        gearsim.simulate(SYSTEM, duration=0.001, faults=[gearsim.BrokenTooth(i) for i in range(Z1)])
+    with pytest.raises(ParameterError, match=r"^case 0: faults hold 2 BrokenTooth on pinion tooth 5"):
+        gearsim.simulate_many([dict(system=SYSTEM, duration=0.001, faults=[gearsim.BrokenTooth(5)] * 2)])
+    with pytest.raises(ParameterError, match=r"^faults hold a BrokenTooth on wheel tooth 3, the cracked tooth"):
+        gearsim.simulate(SYSTEM, duration=0.001, crack=gearsim.Crack(1e-3, tooth=3, gear="wheel"),
+                         faults=[gearsim.BrokenTooth(3, gear="wheel")])
+
+
+def test_a_stretch_without_contact_gets_a_note_that_the_impact_is_an_upper_bound():
+    with pytest.warns(ValidityWarning, match=FREE_FLIGHT + r".*the impact that ends the free flight and its peak "
+                                           r"forces are upper bounds") as w:
+        gearsim.simulate(SYSTEM, duration=0.001, faults=[gearsim.BrokenTooth(1)])
+    assert len(w) == 1 and w[0].filename == __file__ and str(w[0].message).startswith("pinion tooth 1 (BrokenTooth)")
+    with pytest.warns(ValidityWarning, match=r"^wheel tooth 2 \(BrokenTooth\) leaves the mesh"):
+        gearsim.simulate_many([dict(system=SYSTEM, duration=0.001, faults=[gearsim.BrokenTooth(2, gear="wheel")])])
+    # a chip deeper than the overlap of contact (1.6319 mm) also leaves such a stretch
+    with pytest.warns(ValidityWarning, match=r"^pinion tooth 4 \(ChippedTooth\) leaves the mesh"):
+        gearsim.simulate(SYSTEM, duration=0.001, faults=[gearsim.ChippedTooth(2e-3, tooth=4)])
+    # a shallower chip and a pit leave none: no note
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gearsim.simulate(SYSTEM, duration=0.001, faults=[gearsim.ChippedTooth(1e-3, tooth=4),
+                                                         gearsim.Spall(7.5e-3, 1e-3, 1e-2, 1e-5, tooth=9)])

@@ -43,9 +43,17 @@ def test_wrong_types_are_type_errors(make):
         make()
 
 
-def test_a_spall_in_mm_is_warned_about():
-    with pytest.warns(ValidityWarning, match=r"Spall depth = 0\.05 m .*quarter of the module"):
-        gearsim.Spall(8e-3, 1e-3, 1e-2, 0.05).check_on(PAIR)
+def test_a_spall_in_mm_is_warned_about_and_one_deeper_than_the_module_refused():
+    # above a quarter of the 2 mm module: possible, but likely um given as mm
+    with pytest.warns(ValidityWarning, match=r"Spall depth = 0\.001 m .*quarter of the module"):
+        gearsim.Spall(8e-3, 1e-3, 1e-2, 1e-3).check_on(PAIR)
+    # deeper than the module: no pit, a unit slip (30 mm given as m)
+    for depth in (0.05, 30.0, 2.0001e-3):
+        with pytest.raises(ParameterError, match=rf"^Spall depth = {depth} is out of range: 0 < depth <= 0\.002 m "
+                                                 r"\(the module"):
+            gearsim.Spall(8e-3, 1e-3, 1e-2, depth).check_on(PAIR)
+    with pytest.warns(ValidityWarning, match="quarter of the module"):
+        gearsim.Spall(8e-3, 1e-3, 1e-2, 2e-3).check_on(PAIR)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         gearsim.Spall(8e-3, 1e-3, 1e-2, 50e-6).check_on(PAIR)
@@ -108,6 +116,36 @@ def _harris(faults, **kw):
     ([gearsim.BrokenTooth(1), 3], ParameterTypeError, r"^faults\[1\] must be a gearsim\.Crack, Spall, .*got int"),
     ([gearsim.BrokenTooth(1).to_dict()], ParameterTypeError, r"^faults\[0\] must be .*got dict"),
     ([gearsim.Crack(1e-3), gearsim.Crack(1e-3, tooth=4)], ParameterError, r"^faults hold 2 cracks"),
+    # a pit deeper than the module
+    ([gearsim.Spall(8e-3, 1e-3, 1e-2, 30.0)], ParameterError, r"^Spall depth = 30\.0 is out of range: 0 < depth <= 0\.002"),
+    # the same fault twice, or contradicting faults on one tooth
+    ([gearsim.BrokenTooth(5), gearsim.BrokenTooth(5)], ParameterError,
+     r"^faults hold 2 BrokenTooth on pinion tooth 5: a tooth breaks once$"),
+    ([gearsim.ChippedTooth(5e-4, 3), gearsim.ChippedTooth(1e-3, 3)], ParameterError,
+     r"^faults hold 2 ChippedTooth on pinion tooth 3: a tooth has one tip"),
+    ([gearsim.Spall(8e-3, 1e-3, 1e-2, 1e-5, tooth=2)] * 2, ParameterError, r"^faults hold the same Spall twice on pinion tooth 2"),
+    ([gearsim.BrokenTooth(5), gearsim.Spall(8e-3, 1e-3, 1e-2, 1e-5, tooth=5)], ParameterError,
+     r"^faults hold a Spall on pinion tooth 5, which is broken \(BrokenTooth\): a broken tooth has no flank left"),
+    ([gearsim.ChippedTooth(5e-4, 7, gear="wheel"), gearsim.BrokenTooth(7, gear="wheel")], ParameterError,
+     r"^faults hold a ChippedTooth on wheel tooth 7, which is broken"),
+    ([gearsim.Crack(1e-3, tooth=5), gearsim.BrokenTooth(5)], ParameterError,
+     r"^faults hold a BrokenTooth on pinion tooth 5, the cracked tooth: a broken tooth has no root left to crack"),
+    # a pit on the part a chip took: a 1 mm chip ends the pinion's flank at 11.1405 mm
+    ([gearsim.ChippedTooth(1e-3, 2), gearsim.Spall(10.5e-3, 1.5e-3, 1e-2, 1e-5, tooth=2)], ParameterError,
+     r"^Spall length = 0\.0015 is out of range: 0 < length <= 0\.000640517 m on pinion tooth 2: its ChippedTooth ends the "
+     r"flank at 0\.0111405 m from N1; the chipped part has no flank to pit"),
+    ([gearsim.Spall(11.5e-3, 1e-3, 1e-2, 1e-5, tooth=2), gearsim.ChippedTooth(1e-3, 2)], ParameterError,
+     r"^Spall position = 0\.0115 is out of range: position < 0\.0111405 m on pinion tooth 2"),
+    # no pair in contact for more than a base pitch: (3 - eps) p_b for two adjacent broken teeth
+    ([gearsim.BrokenTooth(3), gearsim.BrokenTooth(4)], ParameterError,
+     r"^faults leave the mesh with no tooth pair in contact over 1\.37 base pitches \(.*contact ratio 1\.633\) at "
+     r"pinion tooth 3 \(BrokenTooth\), pinion tooth 4 \(BrokenTooth\): .*at most one base pitch"),
+    ([gearsim.BrokenTooth(0), gearsim.BrokenTooth(1, gear="wheel")], ParameterError,
+     r"^faults leave the mesh with no tooth pair in contact over 1\.37 base pitches"),
+    ([gearsim.ChippedTooth(2e-3, 8), gearsim.BrokenTooth(9)], ParameterError,
+     r"over 1\.17 base pitches .* at pinion tooth 8 \(ChippedTooth\), pinion tooth 9 \(BrokenTooth\)"),
+    ([gearsim.BrokenTooth(i) for i in range(25)], ParameterError,
+     r"^faults leave no tooth pair that can carry: every pair of the mesh holds a broken tooth"),
 ])
 def test_bad_faults_are_refused_by_every_function(run, faults, error, pattern):
     with pytest.raises(error, match=pattern):
@@ -133,5 +171,24 @@ def test_the_faults_period_bounds_the_grid(run):
 def test_a_faulty_record_with_nothing_touching_warns_and_a_deep_spall_warns():
     with pytest.warns(ValidityWarning, match=r"undefined at 7 of 500 positions"):
         _lste([gearsim.BrokenTooth(3)])
-    with pytest.warns(ValidityWarning, match=r"Spall depth = 0\.05 m"):
-        _mesh([gearsim.Spall(8e-3, 1e-3, 1e-2, 0.05)])
+    with pytest.warns(ValidityWarning, match=r"Spall depth = 0\.001 m"):
+        _mesh([gearsim.Spall(8e-3, 1e-3, 1e-2, 1e-3)])
+
+
+@pytest.mark.parametrize("faults", [
+    # pits that overlap without being the same combine (docs/faults.md §7)
+    [gearsim.Spall(8e-3, 1e-3, 1e-2, 1e-5, tooth=2), gearsim.Spall(8.5e-3, 1e-3, 5e-3, 2e-5, tooth=2)],
+    # a pit on the flank a chip left, and on the mate of a broken tooth
+    [gearsim.ChippedTooth(1e-3, 2), gearsim.Spall(9e-3, 2e-3, 1e-2, 1e-5, tooth=2)],
+    [gearsim.BrokenTooth(4), gearsim.Spall(8e-3, 1e-3, 1e-2, 1e-5, tooth=4, gear="wheel")],
+    # broken teeth that are not adjacent, or never in adjacent pairs (gcd(25, 30) = 5)
+    [gearsim.BrokenTooth(3), gearsim.BrokenTooth(5)],
+    [gearsim.BrokenTooth(0), gearsim.BrokenTooth(0, gear="wheel")],
+    # a shallow chip before a broken tooth: the chipped pair still meets the next but one
+    [gearsim.ChippedTooth(1e-3, 8), gearsim.BrokenTooth(9)],
+])
+def test_fault_sets_the_model_represents_pass(faults):
+    for run in (_mesh, _lste):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ValidityWarning)  # the LSTE's undefined positions
+            run(faults)

@@ -32,6 +32,10 @@ import reference_contact as rc
 import reference_dynamics as rd
 import reference_faults as rf
 
+# the free flight of a broken tooth or a deep chip is what these cases compare: simulate's note
+# that its impact is an upper bound (tested in test_fault_dynamics.py) is expected here
+pytestmark = pytest.mark.filterwarnings("ignore:.* leaves the mesh with no tooth pair in contact:gearsim.errors.ValidityWarning")
+
 TOL = 1e-6
 FS = 50000.0
 PAIR = gearsim.GearPair.paper()

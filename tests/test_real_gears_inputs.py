@@ -170,6 +170,8 @@ def _graded(grade, seed=0):
                                                       gearsim.Gear(30, errors=e, **COMMON)))
 
 
+# measured as the pairs run without backlash (jammed at the higher grades, which the warning says)
+@pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning")
 def test_tsa_residual_rises_with_the_iso_grade_and_a_seed_is_reproducible():
     """One seed draws the same standard variates at every grade, scaled by the tolerances
     (docs/manufacturing_errors.md), so the healthy pair's non-mesh vibration grows with the
@@ -188,3 +190,31 @@ def test_tsa_residual_rises_with_the_iso_grade_and_a_seed_is_reproducible():
     other = gearsim.simulate(_graded(6, seed=1), duration=0.02)
     assert np.array_equal(np.asarray(again.states), np.asarray(first.states))
     assert not np.array_equal(np.asarray(other.states), np.asarray(first.states))
+
+
+def test_no_backlash_on_pitch_deviations_warns_and_names_the_iso_backlash():
+    # without clearance a pair whose pitch deviation lifts its drive flank off is pressed onto
+    # its back flank: at grade 7 the mesh runs jammed, with tensile mesh forces
+    jammed = r"^backlash = 0\.0 with pitch deviations on the teeth: without clearance .* runs jammed"
+    iso = (r"ISO/TR 10064-2 gives a minimum normal backlash of \(2/3\)\(0\.06 mm \+ 0\.0005 a \+ 0\.03 m\) = 9\.83e-05 m "
+           r"for this pair \(a = 0\.055 m, m = 0\.002 m\): pass backlash = 4\.9e-05 \(the half gap, m\)$")
+    with pytest.warns(ValidityWarning, match=jammed + ".*" + iso) as w:
+        r = gearsim.simulate(_graded(7), duration=0.05)
+    assert len(w) == 1 and w[0].filename == __file__
+    assert r.back_contact and r.mesh_force.min() < 0
+    with pytest.warns(ValidityWarning, match=jammed):
+        gearsim.simulate_many([dict(system=_graded(7), duration=0.001)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        # the suggested half gap: no back contact, the force never tensile
+        r = gearsim.simulate(_graded(7), duration=0.05, backlash=4.9e-5)
+        assert not r.back_contact and r.mesh_force.min() >= 0
+        # profile deviations and runout open the drive flank alone or move every pair alike:
+        # no pair is clamped, no warning at b = 0
+        e = gearsim.ToothErrors(profile_slope=5e-6, profile_form=3e-6, runout=10e-6)
+        s = gearsim.System.paper(pair=gearsim.GearPair(gearsim.Gear(25, errors=e, **COMMON),
+                                                       gearsim.Gear(30, errors=e, **COMMON)))
+        assert not gearsim.simulate(s, duration=0.02).back_contact
+        relief = gearsim.ToothModification(tip_relief=10e-6, tip_relief_length=1e-3)
+        gearsim.simulate(gearsim.System.paper(pair=_pair(relief, relief)), duration=0.002)
+        gearsim.simulate(gearsim.System.paper(transmission_error=((1e-6, 1, 0.0),)), duration=0.002)

@@ -217,11 +217,15 @@ def test_bad_input_names_the_field(tf, exc, match):
 
 
 def test_the_warnings_name_the_likely_slip():
-    with pytest.warns(ValidityWarning, match=r"torque_fluctuation amplitude = 2000.0 N m is more than motor_torque = "
-                                             r"20.0 N m: the motor torque reverses") as w:
+    with pytest.warns(ValidityWarning) as w:
         gearsim.System.paper(torque_fluctuation=((2000.0, 40.0, 0.0),))  # 2 N m written in N mm
-    assert len(w) == 1 and w[0].filename == __file__  # at the line that builds the system
-    with pytest.warns(ValidityWarning, match=r"amplitudes add up to 24 N m, more than motor_torque = 20.0 N m"):
+    # at the line that builds the system; such a ripple also swings the mesh position (below)
+    assert [x.filename for x in w] == [__file__] * 2
+    assert str(w[0].message).startswith("torque_fluctuation amplitude = 2000.0 N m is more than motor_torque = 20.0 N m: "
+                                        "the motor torque reverses")
+    assert str(w[1].message).startswith("torque_fluctuation swings the pinion by up to 4.13 rad")
+    with pytest.warns(ValidityWarning, match=r"amplitudes add up to 24 N m, more than motor_torque = 20.0 N m"), \
+            pytest.warns(ValidityWarning, match="swings the pinion"):
         gearsim.System.paper(torque_fluctuation=((12.0, 40.0, 0.0), (12.0, 80.0, 0.0)))
     # 40 Hz given in rad/s is 251 "Hz", fine; a 1000 Hz ripple written in rev/min is 60000 Hz
     with pytest.warns(ValidityWarning, match=r"torque_fluctuation frequency = 60000.0 Hz is more than 10 times the "
@@ -229,5 +233,38 @@ def test_the_warnings_name_the_likely_slip():
         gearsim.System.paper(torque_fluctuation=((2.0, 60000.0, 0.0),))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        gearsim.System.paper(torque_fluctuation=((20.0, 40.0, 0.0), (0.0, 9990.0, 0.0)))  # within the bounds
+        gearsim.System.paper(torque_fluctuation=((20.0, 400.0, 0.0), (0.0, 9990.0, 0.0)))  # within the bounds
         gearsim.System.paper(motor_torque=5.0, torque_fluctuation=((2.0, 2 * math.pi * 40.0, 0.0),))
+
+
+def test_a_ripple_that_swings_the_mesh_position_warns():
+    # a 23/61 pair (m = 3 mm, face 30 mm) at 150 N m and 1500 rpm: 15 N m at 25 Hz swings the
+    # pinion by A / (I_tot,p w^2) = 0.0669 rad, 24.5 % of its mesh angle 2 pi / 23 = 0.2732 rad
+    # (0.134 rad peak to peak measured in the run); the mesh would be frequency modulated
+    body = dict(module=3e-3, face_width=30e-3)
+    pair = gearsim.GearPair(gearsim.Gear(23, bore_radius=15e-3, **body), gearsim.Gear(61, bore_radius=30e-3, **body))
+    s = gearsim.System.paper(pair=pair, pinion_rpm=1500.0).replace(motor_torque=150.0)
+    i_tot = total_inertia(s)
+    swing = 15.0 / (i_tot * (2 * math.pi * 25.0) ** 2)
+    assert swing == pytest.approx(0.0669, abs=5e-5) and swing / (2 * math.pi / 23) == pytest.approx(0.245, abs=5e-4)
+    # the speed profile that the mesh follows: the rigid rate ripple A / (I w), in rev/min
+    rpm = 15.0 / (i_tot * 2 * math.pi * 25.0) * 30 / math.pi
+    assert rpm == pytest.approx(100.3, abs=0.05)
+    with pytest.warns(ValidityWarning, match=r"^torque_fluctuation swings the pinion by up to 0\.0669 rad about its "
+                                             r"nominal rotation, 24\.5 % of the mesh angle 2 pi / 23 = 0\.2732 rad .*"
+                                             r"the mesh position follows the nominal angle, not the actual one.*"
+                                             r"pass speed=SpeedProfile\.sinusoidal\(1500, 100, 25\)") as w:
+        ripple = s.replace(torque_fluctuation=((15.0, 25.0, 0.0),))
+    assert len(w) == 1 and w[0].filename == __file__
+    assert gearsim.SpeedProfile.sinusoidal(1500, 100, 25).kind == "sinusoidal"  # the suggestion is valid
+    # the limit is 5 % of the mesh angle, on the sum of the harmonics' swings
+    limit = 0.05 * (2 * math.pi / 23) * i_tot * (2 * math.pi * 25.0) ** 2  # 3.06 N m at 25 Hz
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s.replace(torque_fluctuation=((0.999 * limit, 25.0, 0.0),))
+        s.replace(torque_fluctuation=((0.5 * limit, 25.0, 0.0), (0.49 * limit * 4, 50.0, 1.0)))
+        ripple.replace(torque_fluctuation=((15.0, 250.0, 0.0),))  # ten times the frequency: 0.245 %
+    with pytest.warns(ValidityWarning, match=r"swings the pinion by up to 0\.0137 rad about its nominal rotation, 5\.01 %"):
+        s.replace(torque_fluctuation=((1.002 * limit, 25.0, 0.0),))
+    with pytest.warns(ValidityWarning, match=r"5\.01 %"):
+        s.replace(torque_fluctuation=((0.5 * limit, 25.0, 0.0), (0.502 * limit * 4, 50.0, 1.0)))

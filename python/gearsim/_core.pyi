@@ -37,6 +37,7 @@ __all__ = [
     "pair_stiffness",
     "pair_stiffness_curve",
     "check_case",
+    "case_notes",
     "check_speed",
     "speed_profile_at",
     "speed_time_at",
@@ -270,6 +271,7 @@ def speed_profile_at(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...  # Theta(t) (rad), Omega(t) (rad/s)
 def speed_time_at(speed: _SpeedLike | None, pinion_speed: float, angles: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 def check_case(case: _CaseLike) -> float: ...
+def case_notes(case: _CaseLike) -> list[str]: ...  # the model limits the run meets, as warnings
 def simulate(case: _CaseLike) -> dict[str, Any]: ...
 def simulate_many(cases: list[_CaseLike], n_threads: int | None = None) -> list[dict[str, Any] | BaseException]: ...
 def pair_stiffness_curve(

@@ -126,6 +126,9 @@ pub fn run_case(case: &Case, cancel: &dyn Fn() -> bool) -> Result<Outcome, CaseE
     model.set_torque_fluctuation(&case.torque_fluctuation)?;
     let geometry = crate::stiffness::geometry::PairGeometry::new(case.pinion, case.wheel)?;
     model.attach_contact(&geometry, case.contact.clone())?;
+    if let (Some(f), Some((gear, tooth, _))) = (&model.faults, &model.crack) {
+        f.check_crack(*gear, *tooth as usize)?;
+    }
     let z0 = case.initial_state.unwrap_or_else(|| kernel::start_state(&model));
     let ratio = kernel::stiffness_ratio(&model, &z0);
     let method = match case.method {
@@ -292,6 +295,8 @@ mod tests {
         let model = kernel::build_model(c.pinion, c.wheel, c.params, c.tvms, None).unwrap();
         // I_tot,p = I_m + I_p + rho^2 (I_g + I_l) of the paper's inertias (spec: 7.660e-3 kg m^2)
         assert!((model.feed_forward_inertia - 7.660e-3).abs() < 0.0005e-3, "{}", model.feed_forward_inertia);
+        // the inertia the torque_fluctuation warning uses (check_system) is this one
+        assert_eq!(model.feed_forward_inertia, c.params.drive_line_inertia(model.speed_ratio));
         // without the feed-forward phi_p would reach -Omega' t^2 / 2 = -0.25 rad by 4 ms; with
         // it the pinion only twists elastically, by the 240 N m over the couplings (< 1e-2 rad)
         let phi_p = out.record.states.iter().skip(1).step_by(16).fold(0.0f64, |m, x| m.max(x.abs()));

@@ -5,6 +5,7 @@ pub mod batch;
 pub mod contact;
 pub mod curve;
 pub mod model;
+pub mod notes;
 pub mod params;
 pub mod record;
 pub mod simulate;

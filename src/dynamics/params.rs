@@ -115,6 +115,13 @@ pub const PLAUSIBLE: Plausible = Plausible {
 };
 
 impl DynamicsParams {
+    /// Inertia of the rigid drive line on the pinion shaft, I_tot,p = J_m + J_p + rho^2 (J_g +
+    /// J_l) with rho = Z1 / Z2 (kg m^2): what a motor torque accelerates when the whole line
+    /// turns as one (`GearModel::feed_forward_inertia`, docs/dynamics.md §16-17).
+    pub fn drive_line_inertia(&self, rho: f64) -> f64 {
+        self.motor_inertia + self.pinion_inertia + rho * rho * (self.wheel_inertia + self.load_inertia)
+    }
+
     /// The scalar parameters that must be finite and > 0, with their units.
     fn positive(&self) -> [(&'static str, f64, &'static str); 11] {
         [

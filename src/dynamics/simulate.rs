@@ -354,6 +354,8 @@ fn run<S: SegmentSolver<16>>(
     let next_t = std::cell::Cell::new(k_first as f64 / fs);
     let b = model.p.backlash;
     let per_pair = model.contact.is_some();
+    // without backlash the aggregate path locates no events: u < 0 at a sample is its back contact
+    let watch_back = !per_pair && b == 0.0;
     let mut z = z0;
     let mut region = region_of(model, &z);
     let (mut period, mut idx) = (0i64, 1usize);
@@ -453,6 +455,7 @@ fn run<S: SegmentSolver<16>>(
                             }
                             let zk = d.eval(tk);
                             record.push(tk, &zk, || model.rhs(tk, &zk, &current));
+                            record.back_contact |= watch_back && model.gap_coordinate(&zk) < 0.0;
                             next_k.set(next_k.get() + 1);
                             next_t.set(next_k.get() as f64 / fs);
                         }

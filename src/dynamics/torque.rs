@@ -76,6 +76,52 @@ pub fn implausible(list: &[TorqueHarmonic], motor_torque: f64, mesh_frequency: f
     out
 }
 
+/// Largest rigid-body swing of the pinion angle about the nominal rotation, as a fraction of
+/// the mesh angle 2 pi / Z1, that passes without a warning. The mesh position follows the
+/// nominal angle, so a swing of this size shifts the mesh phase by 0.05 x 2 pi at the first
+/// mesh harmonic, and the frequency modulation it would cause is missing from the record.
+pub const MESH_SWING_MAX: f64 = 0.05;
+
+/// Amplitude (rad) of the rigid-body swing of the pinion angle that each harmonic drives on a
+/// drive line of inertia `inertia` (I_tot,p, kg m^2): A / (I_tot,p (2 pi f)^2), the angle of
+/// `rigid_start` without the phase.
+pub fn swing(h: &TorqueHarmonic, inertia: f64) -> f64 {
+    let w = 2.0 * PI * h.frequency;
+    h.amplitude / (inertia * w * w)
+}
+
+/// A warning when the harmonics together swing the pinion by more than `MESH_SWING_MAX` of
+/// its mesh angle 2 pi / `pinion_teeth` (the sum of the amplitudes: their peak when they
+/// line up), naming the speed profile that would make the mesh follow the largest one.
+/// `inertia` is I_tot,p (kg m^2), `pinion_speed` the nominal speed (rad/s).
+pub fn mesh_swing(list: &[TorqueHarmonic], inertia: f64, pinion_teeth: u32, pinion_speed: f64) -> Option<String> {
+    let total: f64 = list.iter().map(|h| swing(h, inertia)).sum();
+    let mesh_angle = 2.0 * PI / pinion_teeth as f64;
+    if !(total > MESH_SWING_MAX * mesh_angle) {
+        return None;
+    }
+    let largest = list.iter().max_by(|a, b| swing(a, inertia).total_cmp(&swing(b, inertia)))?;
+    let rpm = 30.0 / PI;
+    // the rigid rate oscillation of that harmonic, A / (I w), in rev/min
+    let ripple = largest.amplitude / (inertia * 2.0 * PI * largest.frequency) * rpm;
+    Some(format!(
+        "torque_fluctuation swings the pinion by up to {} rad about its nominal rotation, {} % of the mesh angle \
+         2 pi / {} = {} rad (the rigid drive line, {} kg m^2 on the pinion shaft): the mesh position follows the \
+         nominal angle, not the actual one, so the frequency modulation of the mesh that this speed ripple causes is \
+         not modelled (docs/dynamics.md §17); for a speed variation the mesh follows, pass \
+         speed=SpeedProfile.sinusoidal({}, {}, {}), the rigid speed ripple of the {} Hz harmonic in rev/min",
+        general(total, 3),
+        general(100.0 * total / mesh_angle, 3),
+        pinion_teeth,
+        general(mesh_angle, 4),
+        general(inertia, 4),
+        general(pinion_speed * rpm, 6),
+        general(ripple, 3),
+        general(largest.frequency, 6),
+        general(largest.frequency, 6)
+    ))
+}
+
 /// The harmonics that act: zero amplitudes are dropped, so that they leave a run bit for bit
 /// as without them.
 pub fn active(list: &[TorqueHarmonic]) -> Vec<TorqueHarmonic> {
@@ -154,6 +200,24 @@ mod tests {
         assert!(w.len() == 1 && w[0].starts_with("torque_fluctuation amplitudes add up to 24 N m, more than"), "{w:?}");
         let w = implausible(&[h(1.0, 10001.0, 0.0)], 20.0, 1000.0);
         assert!(w.len() == 1 && w[0].starts_with("torque_fluctuation frequency = 10001.0 Hz is more than 10 times the mesh frequency (1000 Hz)"), "{w:?}");
+    }
+
+    #[test]
+    fn a_large_swing_of_the_mesh_position_is_named() {
+        // the paper system: I_tot,p = 7.66e-3 kg m^2, Z1 = 25, 2400 rpm; 2 N m at 40 Hz
+        // swings by 4.13e-3 rad, 1.6 % of the 0.2513 rad mesh angle
+        let omega = 2400.0 * PI / 30.0;
+        assert!((swing(&h(2.0, 40.0, 1.0), 7.66e-3) - 4.13e-3).abs() < 0.005e-3);
+        assert_eq!(mesh_swing(&[h(2.0, 40.0, 1.0)], 7.66e-3, 25, omega), None);
+        assert_eq!(mesh_swing(&[], 7.66e-3, 25, omega), None);
+        // 10 N m at 25 Hz and 0.5 N m at 200 Hz: 0.053 rad, 21 %
+        let w = mesh_swing(&[h(10.0, 25.0, 0.0), h(0.5, 200.0, 0.0)], 7.66e-3, 25, omega).unwrap();
+        assert!(w.starts_with("torque_fluctuation swings the pinion by up to 0.053 rad about its nominal rotation, 21.1 % of the mesh"), "{w}");
+        assert!(w.contains("SpeedProfile.sinusoidal(2400, 79.4, 25)"), "{w}");
+        // just above and below the limit
+        let at = |f: f64| h(MESH_SWING_MAX * 2.0 * PI / 25.0 * 7.66e-3 * (2.0 * PI * 40.0).powi(2) * f, 40.0, 0.0);
+        assert!(mesh_swing(&[at(1.001)], 7.66e-3, 25, omega).is_some());
+        assert!(mesh_swing(&[at(0.999)], 7.66e-3, 25, omega).is_none());
     }
 
     #[test]

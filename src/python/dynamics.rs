@@ -204,6 +204,15 @@ pub fn check_case(py: Python<'_>, case: PyCase) -> PyResult<f64> {
     Ok(batch::memory_needed(&case))
 }
 
+/// The notes on the model's limits that this run meets (docs/dynamics.md §10, faults.md §4),
+/// as warning texts: no backlash on teeth with pitch deviations, the free flight of a broken
+/// tooth. Checks the case as `check_case` does.
+#[pyfunction]
+pub fn case_notes(py: Python<'_>, case: PyCase) -> PyResult<Vec<String>> {
+    let case = case_of(&case).map_err(|e| to_py(py, e))?;
+    crate::dynamics::notes::case_notes(&case).map_err(|e| to_py(py, e))
+}
+
 /// Runs one simulation; returns the record and the model summary as a dict.
 #[pyfunction]
 pub fn simulate<'py>(py: Python<'py>, case: PyCase) -> PyResult<Bound<'py, PyDict>> {
@@ -351,7 +360,13 @@ pub fn check_system(
         warnings.extend(contact::implausible(&input.transmission_error, pair.pinion.spec.module));
         let mesh_frequency = pair.pinion.spec.teeth as f64 * params.pinion_speed / (2.0 * std::f64::consts::PI);
         warnings.extend(torque::implausible(&fluctuation, params.motor_torque, mesh_frequency));
-        contact::resolve(&params, &pair, input)?;
+        let (z1, z2) = (pair.pinion.spec.teeth, pair.wheel.spec.teeth);
+        let inertia = params.drive_line_inertia(z1 as f64 / z2 as f64);
+        warnings.extend(torque::mesh_swing(&fluctuation, inertia, z1, params.pinion_speed));
+        let (_, faults) = contact::resolve(&params, &pair, input)?;
+        if let (Some(f), Some(c)) = (&faults, &crack) {
+            f.check_crack(c.gear, c.tooth as usize)?;
+        }
         Ok(warnings)
     };
     run().map_err(|e| to_py(py, e))

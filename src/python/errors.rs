@@ -7,7 +7,9 @@ use pyo3::prelude::*;
 
 pub fn to_py(py: Python<'_>, e: GearError) -> PyErr {
     let class = match e {
-        GearError::Parameter { .. } | GearError::Choice { .. } | GearError::Unsupported { .. } => "ParameterError",
+        GearError::Parameter { .. } | GearError::Choice { .. } | GearError::Unsupported { .. } | GearError::Faults(_) => {
+            "ParameterError"
+        }
         GearError::Geometry(_) => "GeometryError",
         GearError::Memory(_) => "MemoryLimitError",
         GearError::Cancelled => return pyo3::exceptions::PyKeyboardInterrupt::new_err("cancelled"),

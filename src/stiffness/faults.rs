@@ -17,6 +17,8 @@ use super::crack::{CrackedGear, check_tooth};
 use super::geometry::PairGeometry;
 use crate::error::{GearError, Result, real};
 
+mod rules;
+
 /// A fault as the caller gives it: which tooth, and what happened to it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FaultSpec {
@@ -76,6 +78,8 @@ impl FaultKind {
 struct Resolved {
     gear: CrackedGear,
     tooth: usize,
+    /// As given (the checks of faults.rs/rules.rs compare faults on one tooth).
+    kind: FaultKind,
     /// Contact window of the faulty tooth's pairs (m from N1); empty (lo > hi) when broken.
     lo: f64,
     hi: f64,
@@ -103,6 +107,7 @@ pub struct FaultSet {
     faults: Vec<Resolved>,
     contact_start: f64,
     contact_end: f64,
+    base_pitch: f64,
     teeth: (u32, u32),
 }
 
@@ -122,7 +127,7 @@ impl FaultSet {
             f.validate()?;
             let count = if f.gear == CrackedGear::Pinion { teeth.0 } else { teeth.1 };
             let tooth = check_tooth(f.tooth, f.gear, Some(count))? as usize;
-            let mut r = Resolved { gear: f.gear, tooth, lo: s_a, hi: s_d, pit: None };
+            let mut r = Resolved { gear: f.gear, tooth, kind: f.kind, lo: s_a, hi: s_d, pit: None };
             match f.kind {
                 FaultKind::Spall { position, length, width, depth } => {
                     if !(position.is_finite() && position >= s_a - tol && position < s_d) {
@@ -152,8 +157,18 @@ impl FaultSet {
                             format!("0 < width <= {} m (the loaded face width)", real(face_width)),
                         ));
                     }
-                    if !(depth.is_finite() && depth > 0.0) {
-                        return Err(GearError::parameter("Spall depth", depth, "a finite depth > 0 (m)"));
+                    // the tooth is pi m / 2 thick at the pitch circle and thinner towards its tip:
+                    // a pit deeper than the module would all but cut through it
+                    let module = g.pinion.spec.module;
+                    if !(depth.is_finite() && depth > 0.0 && depth <= module) {
+                        return Err(GearError::parameter(
+                            "Spall depth",
+                            depth,
+                            format!(
+                                "0 < depth <= {} m (the module; spalls are tens to hundreds of micrometres deep)",
+                                real(module)
+                            ),
+                        ));
                     }
                     let start = position.max(s_a);
                     r.pit = Some((start, (start + length).min(s_d), (width / face_width).min(1.0), depth));
@@ -191,7 +206,10 @@ impl FaultSet {
             }
             faults.push(r);
         }
-        Ok(Some(FaultSet { faults, contact_start: s_a, contact_end: s_d, teeth }))
+        let set = FaultSet { faults, contact_start: s_a, contact_end: s_d, base_pitch: g.base_pitch, teeth };
+        set.check_conflicts()?;
+        set.check_contact(g.contact_ratio)?;
+        Ok(Some(set))
     }
 
     fn on(&self, tp: usize, tw: usize) -> impl Iterator<Item = &Resolved> {
@@ -389,6 +407,10 @@ mod tests {
         assert!(e.contains("Spall width") && e.contains("0.02"), "{e}");
         let e = msg(set(spall(8e-3, 1e-3, 0.01, -1e-5), CrackedGear::Pinion, 0));
         assert!(e.contains("Spall depth"), "{e}");
+        // deeper than the module (2 mm): a depth in mm given as m
+        let e = msg(set(spall(8e-3, 1e-3, 0.01, 0.03), CrackedGear::Pinion, 0));
+        assert!(e.starts_with("Spall depth = 0.03 is out of range: 0 < depth <= 0.002 m (the module"), "{e}");
+        assert!(set(spall(8e-3, 1e-3, 0.01, 2e-3), CrackedGear::Pinion, 0).is_ok());
         let e = msg(set(FaultKind::Chip { height: 3.5e-3 }, CrackedGear::Pinion, 0));
         assert!(e.contains("ChippedTooth height") && e.contains("BrokenTooth"), "{e}");
         let e = msg(set(FaultKind::Chip { height: f64::NAN }, CrackedGear::Wheel, 0));

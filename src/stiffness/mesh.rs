@@ -98,6 +98,9 @@ impl PairModel {
     pub fn with_faults(mut self, list: &[FaultSpec]) -> Result<Self> {
         let width = self.geometry.pinion.spec.face_width.min(self.geometry.wheel.spec.face_width);
         self.faults = FaultSet::new(&self.geometry, width, list)?;
+        if let (Some(f), Some(c)) = (&self.faults, &self.cracked) {
+            f.check_crack(c.gear, c.tooth as usize)?;
+        }
         Ok(self)
     }
 

@@ -122,7 +122,13 @@ class Response:
         Model inputs derived from ``system``: the load torque (N m), the healthy mean mesh
         stiffness K_mean (N/m) and c_m = 2 zeta sqrt(K_mean m_e) (N s/m).
     contact_lost, back_contact : bool
-        Whether the teeth separated, and touched on the back flanks, at some instant.
+        Whether the teeth separated, and touched on the back flanks, at some instant: from the
+        contact events, over the whole run (the transient included). With ``backlash = 0``
+        on the aggregate path (ideal teeth, no spall: there is no gap, so no event), the mesh
+        force K u + C u' stays linear through u = 0 and turns tensile for u < 0, where the
+        back flanks carry; ``back_contact`` is then True when u < 0 at one of the kernel's
+        samples (the record's, at 5 fs for ``output="measured"``), so a back contact
+        between samples or in the transient is not seen. ``contact_lost`` stays False there.
     stats : dict
         Solver work: right-hand-side evaluations, accepted and rejected steps, segments.
     outputs : tuple of str or None

@@ -299,6 +299,8 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
     job = _Job(system, crack, fs, first, count, rtol, atol_arr, steps, z0, method, output, kept, recorded,
                _memory.get_memory_limit(), sampling, q, speed, others)
     _core.check_case(job)  # the core's own checks (the memory the record needs) before anything runs
+    # the model limits this run meets (no backlash on pitch deviations, a broken tooth's free flight)
+    v.warn_validity(_core.case_notes(job))
     return job
 
 

@@ -68,7 +68,8 @@ class Spall(_Fault):
     width : float
         Part of the face width the pit takes (m), 0 < width <= face width.
     depth : float
-        Depth of the pit normal to the flank (m), > 0 (typically 10-500 um).
+        Depth of the pit normal to the flank (m), 0 < depth <= the module (typically
+        10-500 um; above a quarter of the module it warns of a unit slip).
     tooth : int, default 0
         Index of the pitted tooth (teeth are numbered in the order they enter the mesh).
     gear : {"pinion", "wheel"}, default "pinion"
@@ -140,8 +141,15 @@ class BrokenTooth(_Fault):
     contact of its tip corner before that point, which a real gear makes once the pinion has
     run ahead by more than the tip's clearance, is not modelled. The free flight therefore
     lasts the whole single-contact stretch, and the impact it ends with is an upper bound: on
-    a heavily loaded pair the pinion runs ahead by a good part of a base pitch (a 21/63 pair
-    at 150 N m: 0.5 mm, mesh force peaks 10 to 20 times the static one).
+    a heavily loaded pair the pinion runs ahead by a good part of a base pitch (a 23/61 pair
+    at 150 N m: 0.47 mm, mesh force peaks about 25 times the static one).
+    :func:`~gearsim.simulate` says so in a :class:`~gearsim.errors.ValidityWarning`.
+
+    Refused (:class:`~gearsim.errors.ParameterError`): a second fault on the broken tooth
+    (another BrokenTooth, a spall, a chip, the crack), and broken teeth that leave the mesh
+    without contact for more than a base pitch: with a contact ratio below 2, two
+    consecutive broken teeth of one gear, or a pinion and a wheel tooth whose pairs follow
+    each other in the mesh (docs/faults.md §4).
 
     Parameters
     ----------
@@ -207,5 +215,5 @@ def split_faults(faults: Any, crack: Any, pair: GearPair) -> tuple[Any, tuple[Sp
                                      f"got {type(f).__name__}")
     if len(cracks) > 1:
         raise ParameterError(f"faults hold {len(cracks)} cracks (crack= included): the crack model takes one "
-                             "cracked tooth per run; the other faults combine freely")
+                             "cracked tooth per run; the other faults combine (docs/faults.md §7)")
     return (cracks[0] if cracks else None), tuple(others)
