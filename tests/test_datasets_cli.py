@@ -11,6 +11,10 @@ import gearsim
 from gearsim.cli import main
 from gearsim.errors import ParameterError, ParameterTypeError
 
+# the data sets draw ISO errors on the paper system, which has no backlash: the runs' warning
+# about it (tested in test_real_gears_inputs.py) is expected here
+pytestmark = pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning")
+
 SMALL = dict(depths=(0.0, 1e-3, 2e-3), pinion_rpm=(2400.0, 3000.0), duration=0.03,
              features=gearsim.Features(indicators=("rms", "fm4")))
 

@@ -12,6 +12,14 @@ import xarray as xr
 from gearsim.errors import ParameterError, ParameterTypeError
 from gearsim.sweep.cases import _resolve
 
+# the sweeps draw ISO errors on the paper system, which has no backlash, and break teeth: the
+# runs' warnings about them (tested in test_real_gears_inputs.py and test_fault_dynamics.py)
+# are expected here
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning"),
+    pytest.mark.filterwarnings("ignore:.* leaves the mesh with no tooth pair in contact:gearsim.errors.ValidityWarning"),
+]
+
 BASE = gearsim.System.paper()
 F = gearsim.Features(indicators=("rms", "kurtosis"))
 BODY = {"module": 2e-3, "face_width": 20e-3, "bore_radius": 10e-3}

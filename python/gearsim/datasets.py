@@ -120,6 +120,9 @@ def crack_severity(
     base_system : System, optional
         Everything not drawn; default :meth:`System.paper`. Its gears' tip and root relief
         are kept; their errors are replaced by the drawn ones unless ``iso_grade`` is None.
+        With drawn errors give it a backlash (``System.paper(backlash=50e-6)``): without one
+        the pairs that a pitch deviation lifts off run on their back flanks, and the runs
+        warn (docs/real_gears.md §2.3).
     features : Features, optional
         Features of the measured pinion acceleration; default every indicator.
     keep_signals : bool
@@ -149,7 +152,8 @@ def crack_severity(
     --------
     >>> import gearsim
     >>> ds = gearsim.datasets.crack_severity(4, seed=1, depths=(0.0, 1e-3), pinion_rpm=(2400, 3000),
-    ...                                      duration=0.03, features=gearsim.Features(indicators=("rms",)))
+    ...                                      duration=0.03, features=gearsim.Features(indicators=("rms",)),
+    ...                                      base_system=gearsim.System.paper(backlash=50e-6))
     >>> sorted(ds.severity.values.tolist()), ds.signal.shape
     ([0, 0, 1, 1], (4, 600))
     >>> ds.iso_grade.values.tolist(), len(set(ds.error_seed.values.tolist()))  # four different gear pairs

@@ -97,7 +97,7 @@ pub fn swing(h: &TorqueHarmonic, inertia: f64) -> f64 {
 pub fn mesh_swing(list: &[TorqueHarmonic], inertia: f64, pinion_teeth: u32, pinion_speed: f64) -> Option<String> {
     let total: f64 = list.iter().map(|h| swing(h, inertia)).sum();
     let mesh_angle = 2.0 * PI / pinion_teeth as f64;
-    if !(total > MESH_SWING_MAX * mesh_angle) {
+    if total <= MESH_SWING_MAX * mesh_angle {
         return None;
     }
     let largest = list.iter().max_by(|a, b| swing(a, inertia).total_cmp(&swing(b, inertia)))?;

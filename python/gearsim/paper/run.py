@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import asdict, replace
 from pathlib import Path
@@ -32,6 +33,7 @@ import numpy as np
 
 from .. import studies
 from ..dynamics.system import System
+from ..errors import ValidityWarning
 from ..signal.wavelet import cwt
 from ..signal.timefrequency import spwvd, stransform
 from ..signal.synchronous import residual
@@ -140,7 +142,11 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     grade, seed = 6, 0
     errors = ToothErrors.iso1328(grade, seed=seed)
     real = GearPair(replace(pair.pinion, errors=errors), replace(pair.wheel, errors=errors))
-    back_real = studies.backlash(studies.BACKLASH_VALUES, signal="y_p_acc", **{**common, "system": System.paper(pair=real)})
+    with warnings.catch_warnings():
+        # the study's first value, b = 0, is the jammed mesh the figure compares the others with
+        warnings.filterwarnings("ignore", "backlash = 0.0 with pitch deviations", ValidityWarning)
+        back_real = studies.backlash(studies.BACKLASH_VALUES, signal="y_p_acc",
+                                     **{**common, "system": System.paper(pair=real)})
     figs.backlash_real_teeth(run, back_real, grade, seed)
 
     run.stage("report")

@@ -55,7 +55,8 @@ class Spall(_Fault):
     pit never closes and only narrows the contact (Chaari et al. 2008); a full-width pit
     (``width`` = L) makes the teeth lose contact over it and strike its far edge
     (Luo et al. 2019). Edge contact is not modelled. Both edges are breakpoints of
-    :func:`~gearsim.simulate`.
+    :func:`~gearsim.simulate`. On a chipped tooth the pit must lie on the flank the chip
+    left; the same pit given twice, or a pit on a broken tooth, is refused (docs/faults.md §4).
 
     Parameters
     ----------
@@ -105,7 +106,8 @@ class ChippedTooth(_Fault):
     chip the tooth is unchanged: the potential-energy cantilever stores no energy above the
     load point, so k(s) is the healthy one wherever the chipped tooth still touches; what is
     lost is the soft end of its contact, which the neighbouring pairs take over. Edge contact
-    at the chip is not modelled.
+    at the chip is not modelled. One chip per tooth: a second one on it, or a broken tooth
+    there, is refused (docs/faults.md §4).
 
     Parameters
     ----------
@@ -142,7 +144,7 @@ class BrokenTooth(_Fault):
     run ahead by more than the tip's clearance, is not modelled. The free flight therefore
     lasts the whole single-contact stretch, and the impact it ends with is an upper bound: on
     a heavily loaded pair the pinion runs ahead by a good part of a base pitch (a 23/61 pair
-    at 150 N m: 0.47 mm, mesh force peaks about 25 times the static one).
+    at 150 N m: 0.47 mm, mesh force peaks 24 times the static one).
     :func:`~gearsim.simulate` says so in a :class:`~gearsim.errors.ValidityWarning`.
 
     Refused (:class:`~gearsim.errors.ParameterError`): a second fault on the broken tooth

@@ -158,7 +158,7 @@ def sweep(
     (2, [10.0, 20.0])
     >>> bool(ds.rms[1] > ds.rms[0])  # the larger load excites more
     True
-    >>> real = gearsim.sweep(gearsim.System.paper(), {"iso_grade": [None, 6], "duration": 0.03},
+    >>> real = gearsim.sweep(gearsim.System.paper(backlash=50e-6), {"iso_grade": [None, 6], "duration": 0.03},
     ...                      features=gearsim.Features(indicators=("rms",)))
     >>> real.iso_grade.values.tolist(), real.contact_lost.values.tolist()  # grade 6 opens the mesh
     ([nan, 6.0], [False, True])
