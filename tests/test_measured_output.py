@@ -159,6 +159,7 @@ def test_filtering_in_chunks_changes_nothing(monkeypatch):
         np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * np.abs(a).max(), err_msg=name)
 
 
+@pytest.mark.filterwarnings("ignore:pinion tooth 0 \\(BrokenTooth\\) leaves the mesh:gearsim.errors.ValidityWarning")
 def test_the_measured_stiffness_is_the_model_stiffness_at_the_samples():
     # K is a model input, not a transducer signal: unfiltered, it equals the point samples'
     # (a filtered step would ring below 0 where a broken tooth leaves K = 0)
