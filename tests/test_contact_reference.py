@@ -26,6 +26,10 @@ import reference_dynamics as rd
 from gearsets import with_gears
 from reference_compare import MESH, cached_run, compare, compare_run
 
+# the cases without backlash on pitch deviations check the jammed mesh on purpose (both flanks
+# at once); simulate's warning about it is tested in test_real_gears_inputs.py
+pytestmark = pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning")
+
 TOL = 1e-6
 FS = 50000.0
 

@@ -371,6 +371,8 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
                          need, job.memory_limit,
                          'shorten the duration, lower fs (the samples kept per second, at least 2 x the mesh frequency) '
                          'or keep only the signals needed with outputs=("y_p_acc", ...)')
+    # the model limits this run meets (no backlash on pitch deviations, a broken tooth's free flight)
+    v.warn_validity(_core.case_notes(job))
     return job
 
 
