@@ -31,7 +31,7 @@ def test_the_real_gears_example_is_the_api_and_runs_as_it(tmp_path):
     errors = gearsim.ToothErrors.iso1328(6, seed=3)
     pair = gearsim.GearPair(replace(PAPER.pinion, modification=relief, errors=errors),
                             replace(PAPER.wheel, modification=relief, errors=errors))
-    system = gearsim.System.paper(pair=pair, motor_torque=20.0, torque_fluctuation=[(2.0, 40.0, 0.0)])
+    system = gearsim.System.paper(pair=pair, motor_torque=20.0, backlash=49e-6, torque_fluctuation=[(2.0, 40.0, 0.0)])
     assert cfg.system == system
     assert cfg.faults == (gearsim.Spall(7.5e-3, 1e-3, 5e-3, 20e-6, tooth=3),)
     assert cfg.speed == gearsim.SpeedProfile.ramp(1200.0, 2400.0, 0.06) and cfg.crack is None
