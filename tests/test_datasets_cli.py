@@ -44,7 +44,7 @@ def test_crack_severity_schema_labels_and_ranges(dataset):
     errors = gearsim.ToothErrors.iso1328(6, seed=int(ds.error_seed[i]))
     body = {"module": 2e-3, "face_width": 20e-3, "bore_radius": 10e-3}
     pair = gearsim.GearPair(gearsim.Gear(25, errors=errors, **body), gearsim.Gear(30, errors=errors, **body))
-    r = gearsim.simulate(gearsim.System.paper(pair=pair, pinion_rpm=float(ds.pinion_rpm[i]),
+    r = gearsim.simulate(gearsim.System.paper(pair=pair, backlash=gearsim.GearPair.paper().minimum_backlash / 2, pinion_rpm=float(ds.pinion_rpm[i]),
                                               motor_torque=float(ds.motor_torque[i]),
                                               friction_coefficient=float(ds.friction_coefficient[i])),
                          duration=0.03, crack=gearsim.Crack(float(ds.crack_depth[i])) if ds.cracked[i] else None)

@@ -73,7 +73,7 @@ def test_a_record_is_its_labelled_case(dataset, kind):
     faults = {"healthy": lambda: [], "crack": lambda: [gearsim.Crack(float(ds.crack_depth[i]), tooth=tooth)],
               "spall": lambda: [gearsim.Spall(float(ds.spall_position[i]), float(ds.spall_length[i]),
                                               float(ds.spall_width[i]), float(ds.spall_depth[i]), tooth=tooth)]}[kind]()
-    r = gearsim.simulate(gearsim.System.paper(pair=pair, pinion_rpm=float(ds.pinion_rpm[i]),
+    r = gearsim.simulate(gearsim.System.paper(pair=pair, backlash=gearsim.GearPair.paper().minimum_backlash / 2, pinion_rpm=float(ds.pinion_rpm[i]),
                                               motor_torque=float(ds.motor_torque[i]),
                                               friction_coefficient=float(ds.friction_coefficient[i])),
                          duration=0.03, output="measured", faults=faults)
@@ -127,7 +127,7 @@ def test_crack_severity_output_measured():
     errors = gearsim.ToothErrors.iso1328(6, seed=int(measured.error_seed[0]))
     body = {"module": 2e-3, "face_width": 20e-3, "bore_radius": 10e-3}
     pair = gearsim.GearPair(gearsim.Gear(25, errors=errors, **body), gearsim.Gear(30, errors=errors, **body))
-    r = gearsim.simulate(gearsim.System.paper(pair=pair, pinion_rpm=float(measured.pinion_rpm[0]),
+    r = gearsim.simulate(gearsim.System.paper(pair=pair, backlash=gearsim.GearPair.paper().minimum_backlash / 2, pinion_rpm=float(measured.pinion_rpm[0]),
                                               motor_torque=float(measured.motor_torque[0]),
                                               friction_coefficient=float(measured.friction_coefficient[0])),
                          duration=0.03, output="measured", crack=gearsim.Crack(1e-3))
@@ -165,3 +165,16 @@ def test_bad_input_names_the_parameter(kwargs, error, message):
 def test_crack_severity_bad_new_input(kwargs, error, message):
     with pytest.raises(error, match=message):
         gearsim.datasets.crack_severity(2, **kwargs)
+
+
+def test_drawn_errors_run_with_the_iso_minimum_backlash():
+    # ISO/TR 10064-2: j_bn,min = (2/3)(0.06 mm + 0.0005 a + 0.03 m); a = 55 mm, m = 2 mm
+    j = 2.0 / 3.0 * (0.06e-3 + 0.0005 * PAIR.centre_distance + 0.03 * 2e-3)
+    assert PAIR.minimum_backlash == pytest.approx(j, rel=1e-15)
+    kw = dict(depths=(0.0,), **QUICK)
+    drawn = gearsim.datasets.crack_severity(1, seed=0, **kw)
+    assert json.loads(drawn.attrs["base_system"])["backlash"] == pytest.approx(j / 2, rel=1e-15)
+    own = gearsim.datasets.crack_severity(1, seed=0, base_system=gearsim.System.paper(backlash=30e-6), **kw)
+    assert json.loads(own.attrs["base_system"])["backlash"] == 30e-6
+    ideal = gearsim.datasets.crack_severity(1, seed=0, iso_grade=None, **kw)   # ideal teeth: no clearance needed
+    assert json.loads(ideal.attrs["base_system"])["backlash"] == 0.0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 import numbers
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
@@ -11,7 +12,7 @@ import numpy as np
 
 from . import _validate as v
 from .dynamics.system import System
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, ValidityWarning
 from .features import Features
 from .stiffness.tooth_errors import ToothErrors
 from .sweep import sweep
@@ -62,11 +63,19 @@ _OUTPUTS = ("points", "measured")
 TORQUE_SCALE = (0.5, 1.5)
 
 
-def _base(base_system: System | None) -> System:
+def _base(base_system: System | None, grades: tuple[int, int] | None) -> System:
+    """The base system; with drawn errors and no backlash, the ISO/TR 10064-2 minimum one.
+
+    Without clearance a pair that a pitch deviation lifts off its drive flank runs on its
+    back flank (a jammed mesh, docs/real_gears.md §2.3): no real gearbox does, so the records
+    would not be those of healthy gears.
+    """
     if base_system is None:
-        return System.paper()
+        base_system = System.paper()
     if not isinstance(base_system, System):
         raise ParameterTypeError(f"base_system must be a gearsim.System or None, got {type(base_system).__name__}")
+    if grades is not None and base_system.backlash == 0.0:
+        return base_system.replace(backlash=0.5 * base_system.pair.minimum_backlash)
     return base_system
 
 
@@ -193,9 +202,10 @@ def crack_severity(
     base_system : System, optional
         Everything not drawn; default :meth:`System.paper`. Its gears' tip and root relief
         are kept; their errors are replaced by the drawn ones unless ``iso_grade`` is None.
-        With drawn errors give it a backlash (``System.paper(backlash=50e-6)``): without one
-        the pairs that a pitch deviation lifts off run on their back flanks, and the runs
-        warn (docs/real_gears.md §2.3).
+        With drawn errors and a backlash of 0 (the paper's) the runs take the ISO/TR 10064-2
+        minimum half gap, ``pair.minimum_backlash / 2`` (49 um on the paper pair): without
+        clearance the pairs that a pitch deviation lifts off would run on their back flanks
+        (docs/real_gears.md §2.3). A base system's own backlash is kept.
     features : Features, optional
         Features of the measured pinion acceleration; default every indicator.
     keep_signals : bool
@@ -241,9 +251,9 @@ def crack_severity(
     depth_list = [v.real("depths", d, "crack depths >= 0 (m)") for d in depths]
     if not depth_list or min(depth_list) < 0:
         raise ParameterError(f"depths = {list(depths)!r} is out of range: one or more crack depths >= 0 (m)")
-    base = _base(base_system)
-    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
     grades = _grades(iso_grade)
+    base = _base(base_system, grades)
+    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
     v.choice("output", output, _OUTPUTS)
     # balanced classes: each severity n / k times (the first n % k classes once more), shuffled
     severity = rng.permutation(np.arange(n) % len(depth_list))
@@ -330,7 +340,10 @@ def fault_kinds(
       0.2-0.6 L wide and 0.005-0.025 m deep (10-50 um on 2 mm teeth), placed uniformly
       on the tooth's path of contact;
     - ``chipped_tooth``: the tip broken off 0.1-0.5 m down (:class:`gearsim.ChippedTooth`);
-    - ``broken_tooth``: the whole tooth (:class:`gearsim.BrokenTooth`), no size.
+    - ``broken_tooth``: the whole tooth (:class:`gearsim.BrokenTooth`), no size. Its
+      records' impacts are upper bounds: the model lets the next pair strike only from the
+      start of active contact (docs/faults.md §4; ``simulate`` warns of it, the data set does
+      not repeat it for every record).
 
     The same arguments give the same data set, bit for bit; with ``store=`` an interrupted
     build resumes (see :func:`gearsim.sweep`).
@@ -365,7 +378,8 @@ def fault_kinds(
         frequency (Hz).
     base_system : System, optional
         Everything not drawn; default :meth:`System.paper`. The fault sizes scale with its
-        pinion's module and its face width.
+        pinion's module and its face width. With drawn errors and a backlash of 0 the runs
+        take the ISO/TR 10064-2 minimum half gap (see :func:`crack_severity`).
     features : Features, optional
         Features of the measured pinion acceleration; default every indicator.
     keep_signals : bool
@@ -409,9 +423,9 @@ def fault_kinds(
     n = v.integer("n_cases", n_cases, 1)
     rng = np.random.default_rng(v.integer("seed", seed, 0))
     classes = _kinds(kinds)
-    base = _base(base_system)
-    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
     grades = _grades(iso_grade)
+    base = _base(base_system, grades)
+    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
     v.choice("output", output, _OUTPUTS)
     pair = base.pair
     module = pair.pinion.module
@@ -440,8 +454,12 @@ def fault_kinds(
                             **{k: float(drawn[k][i]) for k in ("spall_length", "spall_width", "spall_depth")})
             elif kind == "chipped_tooth":
                 case["chip_height"] = float(drawn["chip_height"][i])
-    ds = sweep(base, cases, features=features, keep_signals=keep_signals, client=client, map=map, store=store,
-               batch_size=batch_size, progress=progress)
+    with warnings.catch_warnings():
+        # every broken-tooth record would repeat that its re-contact impact is an upper bound
+        # (docs/faults.md §4): the docstring says it once
+        warnings.filterwarnings("ignore", message=r".*\((BrokenTooth|ChippedTooth)\) leaves the mesh", category=ValidityWarning)
+        ds = sweep(base, cases, features=features, keep_signals=keep_signals, client=client, map=map, store=store,
+                   batch_size=batch_size, progress=progress)
     ds = _finish(ds, output)
     done = label[ds.case.values]
     kind_of = np.array(classes, dtype=str)[done]

@@ -452,6 +452,14 @@ pub fn check_torque(py: Python<'_>, pinion: PyGear, wheel: PyGear, name: &str, t
     Ok(transmission::implausible_torque(name, torque, &pair).into_iter().collect())
 }
 
+/// ISO/TR 10064-2 minimum normal backlash j_bn,min of the pair (m, the whole gap along the
+/// line of action; the model's backlash is the half gap).
+#[pyfunction]
+pub fn iso_minimum_backlash(py: Python<'_>, pinion: PyGear, wheel: PyGear) -> PyResult<f64> {
+    let pair = PairGeometry::new(pinion.spec(), wheel.spec()).map_err(|e| to_py(py, e))?;
+    Ok(crate::dynamics::notes::iso_minimum_backlash(pair.centre_distance, pair.pinion.spec.module))
+}
+
 /// Checks a relief design torque (N m, finite and > 0).
 #[pyfunction]
 pub fn check_design_torque(py: Python<'_>, torque: f64) -> PyResult<()> {

@@ -252,6 +252,20 @@ class GearPair:
         return self._geometry["centre_distance"]
 
     @property
+    def minimum_backlash(self) -> float:
+        """ISO/TR 10064-2 minimum normal backlash of industrial drives (m, the whole gap along
+        the line of action): j_bn,min = (2/3)(0.06 mm + 0.0005 a + 0.03 m) for centre distance
+        a and module m. ``System(backlash=...)`` takes the half gap, j_bn,min / 2.
+
+        Examples
+        --------
+        >>> import gearsim
+        >>> round(gearsim.GearPair.paper().minimum_backlash * 1e6, 1)   # um
+        98.3
+        """
+        return float(_core.iso_minimum_backlash(self.pinion, self.wheel))
+
+    @property
     def line_of_action_length(self) -> float:
         """Length N1N2 of the line of action between the base tangency points (m)."""
         return self._geometry["line_of_action_length"]
