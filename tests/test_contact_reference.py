@@ -237,6 +237,53 @@ def test_contact_states_consistent_in_gearsim_record(case):
     assert not state_violations(r)
 
 
+def reference_intervals(r, ref):
+    """The open and back-contact intervals of docs/real_gears.md §2.6 rebuilt from the
+    reference's events: per pair (mesh count n, in its window [n T, (n + eps) T] within the
+    run), the state before its first event (or at its samples, without one), then each
+    event's new state. Returns [(t_open, t_close, n, back, still_open)]."""
+    pair = r.system.pair
+    T = pair.base_pitch / (pair.pinion.base_radius * r.system.pinion_speed)
+    t_stop = r.t.size / r.fs
+    sampled = {n: st for entry in ref.pair_states for n, st, *_ in entry}
+    out = []
+    for n in sorted(set(sampled) | {e[1] for e in ref.events}):
+        events = [(t, old, new) for t, m, old, new in ref.events if m == n]
+        state = events[0][1] if events else sampled[n]
+        start, end = max(n * T, 0.0), min((n + pair.contact_ratio) * T, t_stop)
+        for t, _, new in events:
+            if state != rc.DRIVE and t > start:
+                out.append((start, t, n, state == rc.BACK, False))
+            state, start = new, t
+        if state != rc.DRIVE and end > start:
+            out.append((start, end, n, state == rc.BACK, end == t_stop))
+    return out
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_contact_intervals_match_the_reference(case):
+    """Response.open_intervals against the intervals of the reference's events: the same
+    ones, each to 1e-8 s (the events are located to about that at rtol 1e-10)."""
+    r, ref, _ = _run(case)
+    want = reference_intervals(r, ref)
+    iv = r.open_intervals
+    Z1, Z2 = r.system.pair.pinion.teeth, r.system.pair.wheel.teeth
+    assert len(iv) == len(want), (len(iv), want)
+    used = set()
+    for t0, t1, n, back, still in want:
+        match = [i for i in range(len(iv)) if i not in used and iv.pinion_tooth[i] == n % Z1
+                 and iv.wheel_tooth[i] == n % Z2 and abs(iv.t_open[i] - t0) < 1e-8]
+        assert len(match) == 1, (t0, t1, n, back)
+        i = match[0]
+        used.add(i)
+        assert abs(iv.t_close[i] - t1) < 1e-8 and iv.back[i] == back and iv.still_open[i] == still, (i, t0, t1, n)
+    assert not iv.pit.any()
+    if case in ("a_te", "b_relief3"):
+        assert not want
+    if case in ("c_relief10", "d_pitch", "e_back_contact_relief"):
+        assert want
+
+
 def test_contact_stiffness_drops_while_a_pair_is_open():
     """Case (c): while the reference has a pair open and one closed, gearsim's mesh_stiffness
     is the closed pair's k(s) alone (from the pair curve), not the sum over the window."""

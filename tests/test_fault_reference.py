@@ -146,6 +146,41 @@ def _pit_events(ref):
 
 
 @pytest.mark.parametrize("case", list(CASES))
+def test_fault_intervals_agree_with_the_reference(case):
+    """Response.open_intervals (docs/real_gears.md §2.6) against the reference strips: every
+    state change of the reference's events is an interval end or start of that strip (pit
+    flag included) to 1e-8 s, and at every sample each strip is inside one of its intervals,
+    of the right kind, exactly when the reference has it open or on its back flank."""
+    r, ref, _ = _run(case)
+    iv = r.open_intervals
+    if case in AGGREGATE:
+        assert len(iv) == 0
+        return
+
+    def mine(key):
+        n, kind = key
+        return (iv.pinion_tooth == n % PAIR.pinion.teeth) & (iv.wheel_tooth == n % PAIR.wheel.teeth) & (iv.pit == (kind == rf.PIT))
+
+    tol = 1e-8
+    changes = [(t, key) for t, key, old, new in ref.events if key is not None and old != new]
+    for t, key in changes:
+        edges = np.r_[iv.t_open[mine(key)], iv.t_close[mine(key)]]
+        assert np.min(np.abs(edges - t), initial=np.inf) < tol, (t, key)
+    near = np.array([t for t, _ in changes])
+    for tk, entry in zip(r.t, ref.pair_states):
+        if near.size and np.min(np.abs(near - tk)) < tol:
+            continue
+        for key, state, *_ in entry:
+            # a sample on a breakpoint takes the right-hand limit
+            inside = mine(key) & (iv.t_open <= tk) & (tk < iv.t_close)
+            assert inside.sum() == (state != rc.DRIVE), (tk, key, state)
+            if state != rc.DRIVE:
+                assert iv.back[inside][0] == (state == rc.BACK), (tk, key, state)
+    if case in ("c_deep_half", "e_shallow", "h_te_simultaneous"):
+        assert iv.pit.any()
+
+
+@pytest.mark.parametrize("case", list(CASES))
 def test_fault_flags_and_counts(case):
     """contact_lost / back_contact, the event and segment counts, and what each case is for."""
     r, ref, _ = _run(case)

@@ -16,7 +16,8 @@ module = -0.002 is out of range: a finite number > 0 (m)
 
 from __future__ import annotations
 
-__all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "MemoryLimitError", "ConfigError",
+__all__ = ["GearsimError", "ParameterError", "ParameterTypeError", "GeometryError", "SolverError", "ContactChatter",
+           "MemoryLimitError", "ConfigError",
            "SweepError", "FileFormatError",
            "ValidityWarning"]
 
@@ -45,6 +46,28 @@ class SolverError(GearsimError, RuntimeError):
     def __init__(self, message: str, time: float) -> None:
         super().__init__(message)
         self.time = time
+
+
+class ContactChatter(SolverError):
+    """A tooth pair of a per-pair run (docs/real_gears.md §2.6) switched contact state more
+    than 64 times within one mesh period beyond what its excitation explains (4 per
+    harmonic of an imposed transmission error, 2 per form-deviation cycle): it kept touching
+    and leaving its flank, each switch a restart of the integration, and the run was stopped
+    rather than left to crawl to ``max_steps``. ``time`` is when (s), ``pinion_tooth`` and ``wheel_tooth`` name
+    the pair, ``pit`` tells a spall's pit strip, ``events`` the switches counted; the
+    message says how to avoid it (more mesh damping, ungated damping, backlash, a tighter
+    ``rtol``). No partial result is returned."""
+
+    def __init__(self, message: str, time: float, pinion_tooth: int, wheel_tooth: int, pit: bool, events: int) -> None:
+        super().__init__(message, time)
+        self.pinion_tooth = pinion_tooth
+        self.wheel_tooth = wheel_tooth
+        self.pit = pit
+        self.events = events
+
+    def __reduce__(self) -> tuple[type, tuple[str, float, int, int, bool, int]]:
+        # the default pickles args = (message,) only, which __init__ cannot take back
+        return (type(self), (str(self), self.time, self.pinion_tooth, self.wheel_tooth, self.pit, self.events))
 
 
 class SignalNotKeptError(ParameterError, AttributeError):

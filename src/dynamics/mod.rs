@@ -4,6 +4,7 @@
 pub mod batch;
 pub mod contact;
 pub mod curve;
+pub mod intervals;
 pub mod model;
 pub mod params;
 pub mod record;

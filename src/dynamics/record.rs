@@ -3,6 +3,7 @@
 //! known, and checked against the memory limit (`batch::check_memory`), before anything is
 //! allocated.
 
+use super::intervals::Intervals;
 use super::model::{MeshState, State};
 use crate::error::{GearError, Result};
 use crate::ode::Stats;
@@ -105,6 +106,9 @@ pub struct Record {
     pub back_contact: bool,
     pub segments: u64,
     pub events: u64,
+    /// Per-pair path only: when each strip stood open or on its back flank, from the first
+    /// sample on (empty on the aggregate path).
+    pub intervals: Intervals,
 }
 
 /// A buffer for `n` values, or a Memory error when the size overflows or the allocator

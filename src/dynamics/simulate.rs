@@ -3,6 +3,8 @@
 //! backlash events), and samples the dense output at t_k = k / fs (docs/dynamics.md §10, docs/integrator.md §5-7).
 
 use super::curve::StiffnessCurve;
+pub use super::intervals::{CHATTER_CAP, Chatter, Intervals};
+use super::intervals::Tracker;
 use super::model::{GearModel, Mode, State};
 pub use super::record::{Outputs, Record};
 use super::params::{DynamicsParams, LeverRadius, Load};
@@ -211,11 +213,12 @@ impl SimulationError {
 }
 
 /// Why one simulation failed: its input was refused (or its record could not be
-/// allocated), or the integrator stopped.
+/// allocated), the integrator stopped, or a strip of the per-pair path chattered.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseError {
     Model(GearError),
     Solver(SimulationError),
+    Chatter(Chatter),
 }
 
 impl From<GearError> for CaseError {
@@ -293,21 +296,32 @@ pub fn simulate(
     method: Method,
     cancel: &dyn Fn() -> bool,
 ) -> std::result::Result<Record, CaseError> {
+    simulate_capped(model, z0, sampling, method, cancel, CHATTER_CAP)
+}
+
+/// `simulate` with the chatter cap given: tests lower it to stop an ordinary run.
+pub(crate) fn simulate_capped(
+    model: &GearModel,
+    z0: State,
+    sampling: &Sampling,
+    method: Method,
+    cancel: &dyn Fn() -> bool,
+    cap: u32,
+) -> std::result::Result<Record, CaseError> {
     sampling.end()?;
     let rec = Record::with_capacity(sampling.count, sampling.outputs)?;
     let options = Options { rtol: sampling.rtol, atol: sampling.atol, max_step: f64::INFINITY, max_steps: sampling.max_steps };
-    let result = match method {
+    match method {
         Method::Dop853 => {
             #[cfg(target_arch = "x86_64")]
             if crate::simd::use_avx2() {
                 // SAFETY: use_avx2 is true only on a CPU with AVX2.
-                return unsafe { run_dop853_avx2(model, z0, sampling, options, rec, cancel) }.map_err(CaseError::Solver);
+                return unsafe { run_dop853_avx2(model, z0, sampling, options, rec, cancel, cap) };
             }
-            run(model, z0, sampling, Dop853::new(options), rec, cancel)
+            run(model, z0, sampling, Dop853::new(options), rec, cancel, cap)
         }
-        Method::Radau => run(model, z0, sampling, Radau::new(options), rec, cancel),
-    };
-    result.map_err(CaseError::Solver)
+        Method::Radau => run(model, z0, sampling, Radau::new(options), rec, cancel, cap),
+    }
 }
 
 /// The same DOP853 run compiled for AVX2 (wider vector registers for the 16-state stage
@@ -323,8 +337,9 @@ fn run_dop853_avx2(
     options: Options<16>,
     rec: Record,
     cancel: &dyn Fn() -> bool,
-) -> std::result::Result<Record, SimulationError> {
-    run(model, z0, sampling, Dop853::new(options), rec, cancel)
+    cap: u32,
+) -> std::result::Result<Record, CaseError> {
+    run(model, z0, sampling, Dop853::new(options), rec, cancel, cap)
 }
 
 #[inline(always)]
@@ -335,7 +350,8 @@ fn run<S: SegmentSolver<16>>(
     mut solver: S,
     mut rec: Record,
     cancel: &dyn Fn() -> bool,
-) -> std::result::Result<Record, SimulationError> {
+    cap: u32,
+) -> std::result::Result<Record, CaseError> {
     let fs = sampling.fs;
     let k_first = sampling.first;
     // checked by simulate (Sampling::end)
@@ -361,6 +377,7 @@ fn run<S: SegmentSolver<16>>(
     // per-pair path: the previous segment's mode, whose pair states carry over to the pairs
     // still in contact
     let mut previous: Option<Mode> = None;
+    let mut strips = Tracker::new(model, k_first as f64 / fs, cap);
     // The mesh repeats itself: the first step that worked after each kind of breakpoint
     // last period is a better first guess than the step carried over the jump.
     let mut first_steps = vec![0.0; fractions.len()];
@@ -397,6 +414,7 @@ fn run<S: SegmentSolver<16>>(
         let mut mode = model.mode_at(0.5 * (t + tb), region);
         if per_pair {
             carry_states(model, &mut mode, previous.as_ref(), t, &z);
+            strips.enter(model, &mode, t)?;
             let states = &mode.state[..mode.elements];
             rec.contact_lost |= states.iter().all(|&s| s == 0);
             rec.back_contact |= states.iter().any(|&s| s == -1);
@@ -459,7 +477,7 @@ fn run<S: SegmentSolver<16>>(
                     },
                     cancel,
                 )
-                .map_err(|error| SimulationError { error })?;
+                .map_err(|error| CaseError::Solver(SimulationError { error }))?;
             t = end.t;
             z = end.y;
             if first_of_segment && end.first_step > 0.0 {
@@ -485,6 +503,7 @@ fn run<S: SegmentSolver<16>>(
                         let states = &mode.state[..mode.elements];
                         rec.contact_lost |= states.iter().all(|&s| s == 0);
                         rec.back_contact |= states.iter().any(|&s| s == -1);
+                        strips.event(model, &before, &mode, j, t)?;
                     } else {
                         rec.events += 1;
                         region = switch(region, i);
@@ -501,6 +520,7 @@ fn run<S: SegmentSolver<16>>(
             previous = Some(mode);
         }
     }
+    rec.intervals = strips.finish(model, t_stop)?;
     rec.stats = solver.stats();
     Ok(rec)
 }

@@ -3,7 +3,7 @@
 //! shared interruptible runner: the GIL released, Ctrl-C polled by the calling thread,
 //! which cancels the kernel through an AtomicBool it polls once per step.
 use super::args::{PyCrack, PyFault, PyGear, PySystem};
-use super::errors::{solver_error, to_py};
+use super::errors::{chatter_error, solver_error, to_py};
 use super::runtime::{internal, interruptible, pool, rows};
 use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
 use crate::dynamics::contact;
@@ -193,6 +193,7 @@ fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
     match e {
         CaseError::Model(g) => to_py(py, g),
         CaseError::Solver(s) => solver_error(py, &s.error),
+        CaseError::Chatter(c) => chatter_error(py, &c),
     }
 }
 
@@ -283,6 +284,16 @@ fn outcome_dict(py: Python<'_>, o: Outcome) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("method", if method == Method::Radau { "radau" } else { "dop853" })?;
     d.set_item("stiffness_ratio", o.stiffness_ratio)?;
     d.set_item("back_contact", rec.back_contact)?;
+    let iv = rec.intervals;
+    let intervals = PyDict::new(py);
+    intervals.set_item("t_open", iv.t_open.into_pyarray(py))?;
+    intervals.set_item("t_close", iv.t_close.into_pyarray(py))?;
+    intervals.set_item("pinion_tooth", iv.pinion_tooth.into_pyarray(py))?;
+    intervals.set_item("wheel_tooth", iv.wheel_tooth.into_pyarray(py))?;
+    intervals.set_item("pit", iv.pit.into_pyarray(py))?;
+    intervals.set_item("back", iv.back.into_pyarray(py))?;
+    intervals.set_item("still_open", iv.still_open.into_pyarray(py))?;
+    d.set_item("open_intervals", intervals)?;
     let stats = PyDict::new(py);
     stats.set_item("rhs_evaluations", rec.stats.rhs_evaluations)?;
     stats.set_item("accepted_steps", rec.stats.accepted_steps)?;

@@ -6,9 +6,11 @@ from __future__ import annotations
 
 from .batch import simulate_many
 from .curve import PairStiffnessCurve
+from .intervals import ContactIntervals
 from .response import COORDINATES, SIGNALS, Response, load
 from .simulation import simulate
 from .speed import SpeedProfile
 from .system import System
 
-__all__ = ["System", "SpeedProfile", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "load", "COORDINATES", "SIGNALS"]
+__all__ = ["System", "SpeedProfile", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "ContactIntervals", "load",
+           "COORDINATES", "SIGNALS"]

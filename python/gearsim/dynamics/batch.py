@@ -10,7 +10,7 @@ from .. import _core
 from .. import _validate as v
 from .response import Response
 from .simulation import _prepare, simulate
-from ..errors import GearsimError, ParameterError, ParameterTypeError, SolverError
+from ..errors import ContactChatter, GearsimError, ParameterError, ParameterTypeError, SolverError
 
 __all__ = ["simulate_many"]
 
@@ -20,8 +20,10 @@ _KEYWORDS = tuple(p for p in inspect.signature(simulate).parameters)
 def _with_case(e: BaseException, index: int, label: str = "") -> BaseException:
     """The same error class with the case index (and ``label``) in front of its message."""
     msg = f"case {index}{label}: {e}"
-    if isinstance(e, SolverError):
-        out: BaseException = SolverError(msg, e.time)
+    if isinstance(e, ContactChatter):
+        out: BaseException = ContactChatter(msg, e.time, e.pinion_tooth, e.wheel_tooth, e.pit, e.events)
+    elif isinstance(e, SolverError):
+        out = SolverError(msg, e.time)
     elif isinstance(e, GearsimError):
         out = type(e)(msg)
     else:
@@ -82,7 +84,7 @@ def simulate_many(cases: Iterable[Mapping[str, Any]], *, n_threads: int | None =
 
     Raises
     ------
-    gearsim.errors.ParameterError, ParameterTypeError, GeometryError, SolverError
+    gearsim.errors.ParameterError, ParameterTypeError, GeometryError, SolverError, ContactChatter
         The first failing case's error, its message starting with ``case <index>:``.
 
     Examples

@@ -17,6 +17,8 @@ from ..errors import FileFormatError, ParameterError, ParameterTypeError, Signal
 from ..stiffness.crack import Crack
 from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall, fault_from_dict
 from ..stiffness.mesh import MeshStiffness
+from .intervals import FIELDS as _INTERVAL_FIELDS
+from .intervals import ContactIntervals
 from .speed import SpeedProfile
 from .system import System
 
@@ -124,7 +126,12 @@ class Response:
         Model inputs derived from ``system``: the load torque (N m), the healthy mean mesh
         stiffness K_mean (N/m) and c_m = 2 zeta sqrt(K_mean m_e) (N s/m).
     contact_lost, back_contact : bool
-        Whether the teeth separated, and touched on the back flanks, at some instant.
+        Whether the teeth separated, and touched on the back flanks, at some instant of
+        the run (the transient included).
+    open_intervals : ContactIntervals
+        Per-pair contact only (docs/real_gears.md §2.6): when each tooth pair (or strip of
+        a spalled pair) stood open or on its back flank, within the record's span; empty
+        on the aggregate path (ideal teeth), which reports only ``contact_lost``.
     stats : dict
         Solver work: right-hand-side evaluations, accepted and rejected steps, segments.
     outputs : tuple of str or None
@@ -162,6 +169,7 @@ class Response:
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     speed: SpeedProfile | None = None
     faults: tuple[Spall | ChippedTooth | BrokenTooth, ...] = ()
+    open_intervals: ContactIntervals = field(default_factory=ContactIntervals.empty, repr=False)
 
     def _not_kept(self, name: str) -> SignalNotKeptError:
         kept = tuple(self.outputs or ())
@@ -304,6 +312,7 @@ class Response:
         out["crack"] = None if self.crack is None else self.crack.to_dict()
         out["speed"] = None if self.speed is None else self.speed.to_dict()
         out["faults"] = [f.to_dict() for f in self.faults]
+        out["open_intervals"] = self.open_intervals.to_dict()
         return out
 
     def save(self, path: str | Path) -> Path:
@@ -312,6 +321,9 @@ class Response:
         from .._npz import save_npz
 
         content = self.to_dict()
+        # the intervals' arrays stored as arrays, not in the JSON metadata
+        for k, a in content.pop("open_intervals").items():
+            content[f"open_intervals_{k}"] = a
         run = self.rerun_arguments()
         content["duration"], content["transient"] = run["duration"], run["transient"]
         return save_npz(path, content, kind="response")
@@ -411,9 +423,17 @@ def _from_record(rec: Any) -> Response | MeshStiffness:
             arrays={k: arrays[k] for k in ARRAYS if k in arrays},
             speed=None if meta.get("speed") is None else SpeedProfile.from_dict(meta["speed"]),  # absent before speed=
             faults=tuple(fault_from_dict(f) for f in meta.get("faults", ())),  # absent before faults=
+            open_intervals=_intervals_of(arrays),
         )
     except KeyError as e:
         raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None
     except (TypeError, ValueError) as e:  # a parameter the current classes refuse
         raise rec.fail(f"its parameters do not build a Response ({e})") from None
 
+
+
+def _intervals_of(arrays: dict[str, np.ndarray]) -> ContactIntervals:
+    """The saved ``open_intervals``; none in files written before they were recorded."""
+    if "open_intervals_t_open" not in arrays:
+        return ContactIntervals.empty()
+    return ContactIntervals.from_dict({k: arrays[f"open_intervals_{k}"] for k in _INTERVAL_FIELDS})

@@ -15,6 +15,7 @@ from ..errors import ParameterError, ParameterTypeError, ValidityWarning
 from ..stiffness.crack import Crack
 from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall, split_faults
 from ..stiffness.geometry import Gear
+from .intervals import ContactIntervals
 from .response import (
     _ACCELERATIONS,
     _MESH,
@@ -276,6 +277,10 @@ class _Job:
         if self.output == "measured":
             out = _decimate(out, self)
         arrays = {k: out.pop(k) for k in ARRAYS if k in out}
+        out["open_intervals"] = ContactIntervals.from_dict(out["open_intervals"])
+        if self.output == "measured":
+            # the kernel ran from before the record for the filter, and past its end
+            out["open_intervals"] = out["open_intervals"].clipped(self.first / self.fs, (self.first + self.count) / self.fs)
         system = _at_start_speed(self.system, self.speed) if at_start_speed else self.system
         return Response(system=system, crack=self.crack, fs=self.fs, rtol=self.rtol, atol=self.atol,
                         outputs=None if self.kept is None else self.kept.names, output=self.output,
