@@ -192,10 +192,16 @@ def test_a_normal_per_pair_run_is_unchanged_and_far_from_the_cap():
 
 
 def test_an_imposed_transmission_error_of_high_harmonic_is_no_chatter():
-    # 4 switches per cycle of a harmonic-20 error (through both flanks): 80 a mesh period,
-    # above the bare cap of 64; the cap allows what the excitation explains
-    r = gearsim.simulate(gearsim.System.paper(transmission_error=((5e-6, 20, 0.0),)), duration=0.003, fs=100000.0)
-    assert r.stats["events"] > 3 * 64 and r.open_intervals.back.all()
+    # a harmonic-20 error that takes every pair through its open zone to the back flank and
+    # back opens or closes each pair 4 times a cycle, 80 a mesh period: above the bare cap of
+    # 64, within the cap that allows what the excitation explains (docs/real_gears.md §2.6)
+    s = gearsim.System.paper(transmission_error=((15e-6, 20, 0.0),), backlash=5e-6)
+    r = gearsim.simulate(s, duration=0.004, fs=100000.0)
+    iv = r.open_intervals
+    T = _mesh_time(s)
+    # openings and closings of the pair that entered at mesh count 1, in its first mesh period
+    mine = (iv.pinion_tooth == 1) & ~iv.back & (iv.t_open > T) & (iv.t_close < 2 * T)
+    assert 2 * mine.sum() > 64 and r.contact_lost and r.back_contact
 
 
 def test_contact_chatter_is_a_solver_error_that_keeps_its_fields():

@@ -78,8 +78,11 @@ def test_files_written_before_the_marker_still_load(tmp_path, response, stiffnes
     np.testing.assert_array_equal(gearsim.load(tmp_path / "k.npz").total, stiffness.total)
     content = response.to_dict()
     content.update(duration=0.005, transient=0.0)
+    del content["open_intervals"]  # recorded since; files of that time have none
     _without_marker(tmp_path / "run.npz", content)
-    np.testing.assert_array_equal(gearsim.load(tmp_path / "run.npz").states, response.states)
+    old = gearsim.load(tmp_path / "run.npz")
+    np.testing.assert_array_equal(old.states, response.states)
+    assert len(old.open_intervals) == 0 and old.open_intervals.t_open.dtype == np.float64
 
 
 @pytest.mark.parametrize("fraction", [0.0, 0.1, 0.5, 0.9, 0.999])

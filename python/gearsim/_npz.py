@@ -1,4 +1,5 @@
-"""One ``.npz`` layout for every saved result: the arrays by name, everything else as JSON in
+"""One ``.npz`` layout for every saved result: the arrays by name (a dict of arrays, such as
+a result's ``open_intervals``, as ``name.key``), everything else as JSON in
 ``meta`` (read back with ``json.loads(str(npz["meta"]))``), with a format marker there:
 ``kind`` (what the file holds: ``"response"``, ``"mesh_stiffness"``), ``format_version``
 and ``written_by`` (the gearsim version). :func:`read_npz` is the one reader: it turns a
@@ -70,8 +71,13 @@ def save_npz(path: str | Path, content: dict[str, Any], kind: str) -> Path:
         raise ValueError(f"content uses the reserved metadata key {clash[0]!r}")
     path = Path(path)
     arrays: dict[str, Any] = {k: v for k, v in content.items() if isinstance(v, np.ndarray)}
+    # a dict of arrays (a result's parallel arrays) is stored array by array, not as JSON
+    groups = {k for k, v in content.items()
+              if isinstance(v, dict) and v and all(isinstance(x, np.ndarray) for x in v.values())}
+    for k in groups:
+        arrays.update({f"{k}.{sub}": x for sub, x in content[k].items()})
     meta = {"kind": kind, "format_version": FORMAT_VERSION, "written_by": f"gearsim {__version__}",
-            **{k: v for k, v in content.items() if not isinstance(v, np.ndarray)}}
+            **{k: v for k, v in content.items() if not isinstance(v, np.ndarray) and k not in groups}}
     np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
     return path if path.suffix == ".npz" else path.with_suffix(path.suffix + ".npz")
 

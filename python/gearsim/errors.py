@@ -49,12 +49,13 @@ class SolverError(GearsimError, RuntimeError):
 
 
 class ContactChatter(SolverError):
-    """A tooth pair of a per-pair run (docs/real_gears.md §2.6) switched contact state more
-    than 64 times within one mesh period beyond what its excitation explains (4 per
-    harmonic of an imposed transmission error, 2 per form-deviation cycle): it kept touching
-    and leaving its flank, each switch a restart of the integration, and the run was stopped
-    rather than left to crawl to ``max_steps``. ``time`` is when (s), ``pinion_tooth`` and ``wheel_tooth`` name
-    the pair, ``pit`` tells a spall's pit strip, ``events`` the switches counted; the
+    """A tooth pair of a per-pair run (docs/real_gears.md §2.6) opened or closed more than 64
+    times within one mesh period beyond what its separation and the gears' vibration explain
+    (4 per harmonic of an imposed transmission error, 2 per form-deviation cycle, 4 per
+    cycle of the model's fastest oscillation): it kept touching and leaving its flank, each
+    switch a restart of the integration, and the run was stopped rather than left to crawl
+    to ``max_steps``. ``time`` is when (s), ``pinion_tooth`` and ``wheel_tooth`` name the
+    pair, ``pit`` tells a spall's pit strip, ``events`` the openings and closings counted; the
     message says how to avoid it (more mesh damping, ungated damping, backlash, a tighter
     ``rtol``). No partial result is returned."""
 

@@ -3,24 +3,30 @@
 //! (docs/real_gears.md §2.6). Bookkeeping only: nothing here feeds back into the integration,
 //! so a run's record is bit for bit what it was without it.
 
-use super::model::{GearModel, MAX_ELEMENTS, Mode};
-use super::simulate::CaseError;
+use super::model::{GearModel, MAX_ELEMENTS, Mode, State};
+use super::simulate::{CaseError, linear_rates};
 use crate::error::GearError;
 
-/// Contact-state switches (boundaries crossed, counted as `Record::events` counts them) one
-/// strip may make in one mesh period before the run stops as chattering, beyond those its
-/// excitation can cause (`excitation_switches`). A strip that opens on a relief or a pitch
-/// deviation and closes again switches a few times a period; a pair grazing its flank with
-/// gated damping can switch without end, every switch a restart, and would otherwise run
-/// until `max_steps` after hours.
+/// Switches into or out of the open state one strip may make in one mesh period before the
+/// run stops as chattering, beyond those its separation and the model's vibration can cause
+/// (`excitation_switches`, `VIBRATION_SWITCHES`). A strip that opens on a relief or a pitch
+/// deviation and closes again switches a few times a period (at most 18 for ISO grade 6-9
+/// deviations at 300-2400 rev/min, with or without backlash); a pair grazing its flank
+/// with gated damping can switch without end, every switch a restart, and would otherwise
+/// run until `max_steps` after hours.
 pub const CHATTER_CAP: u32 = 64;
+
+/// Openings and closings a strip can make per cycle of the model's fastest oscillation: a
+/// pair vibrating through its whole open zone goes drive, open, back, open, drive. More
+/// cycles fit in a mesh period at a lower speed.
+const VIBRATION_SWITCHES: f64 = 4.0;
 
 /// Switches per mesh period a strip can make by following its separation alone: an imposed
 /// transmission error of highest harmonic k crosses each of the two boundaries up to 2k
 /// times a mesh period (a sum of sinusoids up to k has at most 2k zeros a period), and the
 /// form deviations of the two teeth, of n_p and n_w cycles over the path of contact, cross
 /// the drive boundary up to 2 (n_p + n_w) times. A harmonic-40 error opening the mesh is
-/// some 160 switches a period, none of them chatter.
+/// some 80 switches a period through zones of no width, none of them chatter.
 fn excitation_switches(model: &GearModel) -> u32 {
     let Some(c) = &model.contact else { return 0 };
     let harmonic = c.transmission_error.iter().fold(0.0_f64, |m, h| m.max(h.harmonic));
@@ -77,7 +83,7 @@ pub struct Chatter {
     pub pinion_tooth: i64,
     pub wheel_tooth: i64,
     pub pit: bool,
-    /// Switches in the mesh period so far, and the cap.
+    /// Openings and closings in the mesh period so far, and the cap.
     pub events: u32,
     pub cap: u32,
 }
@@ -87,7 +93,7 @@ impl std::fmt::Display for Chatter {
         let strip = if self.pit { "the pit strip of the pair" } else { "the pair" };
         write!(
             f,
-            "contact chatter at t = {:.9} s: {strip} of pinion tooth {} and wheel tooth {} switched contact state {} times \
+            "contact chatter at t = {:.9} s: {strip} of pinion tooth {} and wheel tooth {} opened or closed {} times \
              within one mesh period (at most {} allowed): it keeps touching and leaving its flank, each switch a restart of \
              the integration. Damp the mesh more (a larger mesh_damping_ratio), let the damping act across the gap \
              (contact_gated_damping=False), give the teeth backlash, or lower rtol",
@@ -116,16 +122,26 @@ pub(crate) struct Tracker {
     /// The first sample time: an interval ending before it is not kept, one under way there
     /// starts there.
     start: f64,
+    /// Switches allowed per mesh period beyond the vibration's, and the fastest oscillation
+    /// of the model (Hz; 0 with a fixed cap); the current period's cap.
+    base: u32,
+    fastest: f64,
     cap: u32,
     intervals: Intervals,
 }
 
 impl Tracker {
-    /// Intervals from `start` (s) on; `cap` switches a mesh period allowed beyond the
-    /// model's `excitation_switches`.
-    pub(crate) fn new(model: &GearModel, start: f64, cap: u32) -> Self {
-        let cap = cap.saturating_add(excitation_switches(model));
-        Tracker { strips: [Strip::default(); MAX_ELEMENTS], elements: 0, period: i64::MIN, start, cap, intervals: Intervals::default() }
+    /// Intervals from `start` (s) on. The cap on switches per strip and mesh period is
+    /// `fixed`, or `CHATTER_CAP` plus what the model's excitation and its fastest
+    /// oscillation, linearised at `z0`, can cause.
+    pub(crate) fn new(model: &GearModel, z0: &State, start: f64, fixed: Option<u32>) -> Self {
+        let (base, fastest) = match fixed {
+            Some(cap) => (cap, 0.0),
+            // the linearisation is a 16 x 16 eigenproblem, not worth it without strips
+            None if model.contact.is_none() => (CHATTER_CAP, 0.0),
+            None => (CHATTER_CAP.saturating_add(excitation_switches(model)), linear_rates(model, z0).1 / std::f64::consts::TAU),
+        };
+        Tracker { strips: [Strip::default(); MAX_ELEMENTS], elements: 0, period: i64::MIN, start, base, fastest, cap: base, intervals: Intervals::default() }
     }
 
     /// A new segment at `t` with `mode` (its states already carried): strips that left the path
@@ -157,6 +173,12 @@ impl Tracker {
         }
         self.strips = next;
         self.elements = mode.elements;
+        if new_period {
+            // the mesh period's length now (it changes along a speed profile)
+            let mesh_time = model.base_pitch / (model.rb_p * model.nominal(t).1);
+            let vibration = (VIBRATION_SWITCHES * (self.fastest * mesh_time).ceil()).min(u32::MAX as f64) as u32;
+            self.cap = self.base.saturating_add(vibration);
+        }
         self.period = mode.n;
         for e in 0..mode.elements {
             self.set(model, e, mode.state[e], t)?;
@@ -164,19 +186,23 @@ impl Tracker {
         Ok(())
     }
 
-    /// An event at `t`: the states went from `before` to `mode.state`; `located` is the strip
-    /// whose boundary fired, which counts a switch even when no state changed (as the event
-    /// count does), so that an event firing again and again is caught too.
-    pub(crate) fn event(&mut self, model: &GearModel, before: &[i8], mode: &Mode, located: usize, t: f64) -> Result<(), CaseError> {
+    /// An event at `t`: the states went from `before` to `mode.state`. Only opening and
+    /// closing count: where plus material leaves the open zone no width, deviations without
+    /// backlash make a pair jump between its flanks hundreds of times a mesh period at low
+    /// speed (the jammed mesh `System` warns of), and cross its back boundary in drive contact
+    /// as often without a change, both handled at a fraction of a second a run.
+    pub(crate) fn event(&mut self, model: &GearModel, before: &[i8], mode: &Mode, t: f64) -> Result<(), CaseError> {
         for e in 0..self.elements {
-            let crossed = (mode.state[e] - before[e]).unsigned_abs() as u32;
-            let s = &mut self.strips[e];
-            s.events += if e == located { crossed.max(1) } else { crossed };
-            if s.events > self.cap {
-                let (tp, tw) = model.teeth_of(s.count);
-                return Err(CaseError::Chatter(Chatter { t, pinion_tooth: tp as i64, wheel_tooth: tw as i64, pit: s.pit, events: s.events, cap: self.cap }));
+            let (old, new) = (before[e], mode.state[e]);
+            if old != new && (old == 0 || new == 0) {
+                let s = &mut self.strips[e];
+                s.events += 1;
+                if s.events > self.cap {
+                    let (tp, tw) = model.teeth_of(s.count);
+                    return Err(CaseError::Chatter(Chatter { t, pinion_tooth: tp as i64, wheel_tooth: tw as i64, pit: s.pit, events: s.events, cap: self.cap }));
+                }
             }
-            self.set(model, e, mode.state[e], t)?;
+            self.set(model, e, new, t)?;
         }
         Ok(())
     }
@@ -264,8 +290,13 @@ mod tests {
     /// open, closes under load a little later and the pair leaving opens before its exit, a
     /// few switches every mesh period (docs/real_gears.md §2.3).
     fn relieved() -> crate::dynamics::model::GearModel {
+        relieved_at(DynamicsParams::paper().pinion_speed)
+    }
+
+    fn relieved_at(pinion_speed: f64) -> crate::dynamics::model::GearModel {
         let (p, w) = (GearSpec::standard(25, 2e-3, 0.02, 0.01), GearSpec::standard(30, 2e-3, 0.02, 0.01));
-        let mut model = kernel::build_model(p, w, DynamicsParams::paper(), Tvms::PotentialEnergy(RootModel::Block), None).unwrap();
+        let params = DynamicsParams { pinion_speed, ..DynamicsParams::paper() };
+        let mut model = kernel::build_model(p, w, params, Tvms::PotentialEnergy(RootModel::Block), None).unwrap();
         let relief = Modification { tip_relief: 10e-6, tip_relief_length: 4e-3, shape: ReliefShape::Linear, ..Modification::NONE };
         let input = ContactInput { pinion: GearSurface { modification: relief, errors: None }, wheel: GearSurface { modification: relief, errors: None }, ..ContactInput::IDEAL };
         model.attach_contact(&PairGeometry::new(p, w).unwrap(), input).unwrap();
@@ -285,7 +316,7 @@ mod tests {
         }
     }
 
-    fn run(model: &crate::dynamics::model::GearModel, s: &Sampling, cap: u32) -> Result<Record, CaseError> {
+    fn run(model: &crate::dynamics::model::GearModel, s: &Sampling, cap: Option<u32>) -> Result<Record, CaseError> {
         kernel::simulate_capped(model, kernel::start_state(model), s, Method::Dop853, &|| false, cap)
     }
 
@@ -293,7 +324,7 @@ mod tests {
     fn intervals_are_ordered_disjoint_per_strip_and_within_the_run() {
         let model = relieved();
         let s = sampling(0, 200);
-        let rec = run(&model, &s, CHATTER_CAP).unwrap();
+        let rec = run(&model, &s, None).unwrap();
         let iv = &rec.intervals;
         let t_stop = 200.0 / s.fs;
         assert!(rec.events > 10 && iv.len() > 5, "{} events, {} intervals", rec.events, iv.len());
@@ -311,15 +342,15 @@ mod tests {
         let (p, w) = (GearSpec::standard(25, 2e-3, 0.02, 0.01), GearSpec::standard(30, 2e-3, 0.02, 0.01));
         let params = DynamicsParams { backlash: 1e-6, motor_torque: 1.0, ..DynamicsParams::paper() };
         let ideal = kernel::build_model(p, w, params, Tvms::PotentialEnergy(RootModel::Block), None).unwrap();
-        assert!(run(&ideal, &s, CHATTER_CAP).unwrap().intervals.is_empty());
+        assert!(run(&ideal, &s, None).unwrap().intervals.is_empty());
     }
 
     #[test]
     fn a_later_record_keeps_the_intervals_of_its_span_cut_at_its_start() {
         let model = relieved();
-        let full = run(&model, &sampling(0, 200), CHATTER_CAP).unwrap();
+        let full = run(&model, &sampling(0, 200), None).unwrap();
         // 4.15 ms: the pair that entered at 4 ms is still open
-        let late = run(&model, &sampling(83, 117), CHATTER_CAP).unwrap();
+        let late = run(&model, &sampling(83, 117), None).unwrap();
         let start = 83.0 / 20000.0;
         let kept: Vec<usize> = (0..full.intervals.len()).filter(|&i| full.intervals.t_close[i] > start).collect();
         assert!(kept.len() < full.intervals.len() && !kept.is_empty());
@@ -338,19 +369,41 @@ mod tests {
     fn the_chatter_cap_stops_a_strip_that_switches_too_often() {
         let model = relieved();
         let s = sampling(0, 200);
-        let ok = run(&model, &s, CHATTER_CAP).unwrap();
+        let ok = run(&model, &s, None).unwrap();
         // each strip switches once a mesh period here (a pair closes after entering open,
         // another opens before leaving): with no switch allowed, the first one stops the run
-        let Err(CaseError::Chatter(c)) = run(&model, &s, 0) else { panic!("expected chatter") };
+        let Err(CaseError::Chatter(c)) = run(&model, &s, Some(0)) else { panic!("expected chatter") };
         assert_eq!((c.events, c.cap, c.pit), (1, 0, false));
         let first = ok.intervals.t_close.iter().copied().filter(|&t| t > 0.0).fold(f64::INFINITY, f64::min);
         assert_eq!((c.t, c.pinion_tooth, c.wheel_tooth), (first, 0, 0), "the pair that entered at t = 0 closing");
         let msg = c.to_string();
-        for part in ["pinion tooth 0 and wheel tooth 0", "1 times", "at most 0", "mesh_damping_ratio", "contact_gated_damping=False", "backlash", "rtol"] {
+        for part in ["pinion tooth 0 and wheel tooth 0", "opened or closed 1 times", "at most 0", "mesh_damping_ratio", "contact_gated_damping=False", "backlash", "rtol"] {
             assert!(msg.contains(part), "{part}: {msg}");
         }
         // a cap of 1 is not reached: nothing changes
-        let capped = run(&model, &s, 1).unwrap();
+        let capped = run(&model, &s, Some(1)).unwrap();
         assert_eq!((capped.states, capped.events, capped.intervals), (ok.states, ok.events, ok.intervals));
+    }
+
+    #[test]
+    fn the_cap_allows_what_the_excitation_and_the_vibration_cause() {
+        let cap_of = |model: &crate::dynamics::model::GearModel, fixed: Option<u32>| {
+            let mut t = Tracker::new(model, &kernel::start_state(model), 0.0, fixed);
+            t.enter(model, &model.mode_at(1e-6, 1), 0.0).unwrap();
+            (t.cap, t.fastest)
+        };
+        let w = DynamicsParams::paper().pinion_speed;
+        let mut model = relieved();
+        let (cap, fastest) = cap_of(&model, None);
+        // the paper pair's fastest mode is 13.0 kHz; the mesh period 1 ms at 2400 rev/min
+        assert!((1.2e4..1.4e4).contains(&fastest), "{fastest}");
+        assert_eq!(cap, CHATTER_CAP + 4 * (fastest * 1e-3).ceil() as u32);
+        // a quarter of the speed: four times the vibration cycles a mesh period
+        let (slow, _) = cap_of(&relieved_at(w / 4.0), None);
+        assert_eq!(slow, CHATTER_CAP + 4 * (fastest * 4e-3).ceil() as u32);
+        // a transmission error of harmonic 19.5 adds 4 x 20
+        model.contact.as_mut().unwrap().transmission_error = vec![crate::dynamics::contact::Harmonic { amplitude: 1e-6, harmonic: 19.5, phase: 0.0 }];
+        assert_eq!(cap_of(&model, None).0, cap + 80);
+        assert_eq!(cap_of(&model, Some(3)).0, 3);
     }
 }

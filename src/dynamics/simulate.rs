@@ -151,6 +151,13 @@ pub enum Method {
 /// is |h lambda| < ~6 for DOP853, so a ratio above 6 means the explicit method would be
 /// stability-limited: the problem is stiff.
 pub fn stiffness_ratio(model: &GearModel, z0: &State) -> f64 {
+    let (decay, oscillation) = linear_rates(model, z0);
+    decay / oscillation
+}
+
+/// The fastest decay rate (1/s) and the fastest oscillation (rad/s, at least 1) of the model
+/// linearised at `z0` at t = 0.
+pub fn linear_rates(model: &GearModel, z0: &State) -> (f64, f64) {
     let mode = model.mode_at(0.0, 1);
     let f0 = model.rhs(0.0, z0, &mode).0;
     let mut j = nalgebra::SMatrix::<f64, 16, 16>::zeros();
@@ -163,7 +170,7 @@ pub fn stiffness_ratio(model: &GearModel, z0: &State) -> f64 {
     let eig = j.complex_eigenvalues();
     let decay = eig.iter().map(|l| (-l.re).max(0.0)).fold(0.0, f64::max);
     let oscillation = eig.iter().map(|l| l.im.abs()).fold(0.0, f64::max).max(1.0);
-    decay / oscillation
+    (decay, oscillation)
 }
 
 /// Stiffness ratio above which `auto` picks Radau.
@@ -296,17 +303,18 @@ pub fn simulate(
     method: Method,
     cancel: &dyn Fn() -> bool,
 ) -> std::result::Result<Record, CaseError> {
-    simulate_capped(model, z0, sampling, method, cancel, CHATTER_CAP)
+    simulate_capped(model, z0, sampling, method, cancel, None)
 }
 
-/// `simulate` with the chatter cap given: tests lower it to stop an ordinary run.
+/// `simulate` with a fixed chatter cap (switches per strip and mesh period, no allowance for
+/// the excitation), for tests to stop an ordinary run; None: the model's cap.
 pub(crate) fn simulate_capped(
     model: &GearModel,
     z0: State,
     sampling: &Sampling,
     method: Method,
     cancel: &dyn Fn() -> bool,
-    cap: u32,
+    cap: Option<u32>,
 ) -> std::result::Result<Record, CaseError> {
     sampling.end()?;
     let rec = Record::with_capacity(sampling.count, sampling.outputs)?;
@@ -337,7 +345,7 @@ fn run_dop853_avx2(
     options: Options<16>,
     rec: Record,
     cancel: &dyn Fn() -> bool,
-    cap: u32,
+    cap: Option<u32>,
 ) -> std::result::Result<Record, CaseError> {
     run(model, z0, sampling, Dop853::new(options), rec, cancel, cap)
 }
@@ -350,7 +358,7 @@ fn run<S: SegmentSolver<16>>(
     mut solver: S,
     mut rec: Record,
     cancel: &dyn Fn() -> bool,
-    cap: u32,
+    cap: Option<u32>,
 ) -> std::result::Result<Record, CaseError> {
     let fs = sampling.fs;
     let k_first = sampling.first;
@@ -377,7 +385,7 @@ fn run<S: SegmentSolver<16>>(
     // per-pair path: the previous segment's mode, whose pair states carry over to the pairs
     // still in contact
     let mut previous: Option<Mode> = None;
-    let mut strips = Tracker::new(model, k_first as f64 / fs, cap);
+    let mut strips = Tracker::new(model, &z0, k_first as f64 / fs, cap);
     // The mesh repeats itself: the first step that worked after each kind of breakpoint
     // last period is a better first guess than the step carried over the jump.
     let mut first_steps = vec![0.0; fractions.len()];
@@ -503,7 +511,7 @@ fn run<S: SegmentSolver<16>>(
                         let states = &mode.state[..mode.elements];
                         rec.contact_lost |= states.iter().all(|&s| s == 0);
                         rec.back_contact |= states.iter().any(|&s| s == -1);
-                        strips.event(model, &before, &mode, j, t)?;
+                        strips.event(model, &before, &mode, t)?;
                     } else {
                         rec.events += 1;
                         region = switch(region, i);

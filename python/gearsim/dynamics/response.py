@@ -321,9 +321,6 @@ class Response:
         from .._npz import save_npz
 
         content = self.to_dict()
-        # the intervals' arrays stored as arrays, not in the JSON metadata
-        for k, a in content.pop("open_intervals").items():
-            content[f"open_intervals_{k}"] = a
         run = self.rerun_arguments()
         content["duration"], content["transient"] = run["duration"], run["transient"]
         return save_npz(path, content, kind="response")
@@ -434,6 +431,6 @@ def _from_record(rec: Any) -> Response | MeshStiffness:
 
 def _intervals_of(arrays: dict[str, np.ndarray]) -> ContactIntervals:
     """The saved ``open_intervals``; none in files written before they were recorded."""
-    if "open_intervals_t_open" not in arrays:
+    if "open_intervals.t_open" not in arrays:
         return ContactIntervals.empty()
-    return ContactIntervals.from_dict({k: arrays[f"open_intervals_{k}"] for k in _INTERVAL_FIELDS})
+    return ContactIntervals.from_dict({k: arrays[f"open_intervals.{k}"] for k in _INTERVAL_FIELDS})
