@@ -301,7 +301,8 @@ class Response:
         return getattr(self, name)
 
     def to_dict(self) -> dict[str, Any]:
-        """Arrays, inputs and solver statistics as plain objects (``crack`` as a dict)."""
+        """Arrays, inputs and solver statistics as plain objects (``crack`` as a dict,
+        ``open_intervals`` as a dict of its arrays)."""
         out = {k: getattr(self, k) for k in (
             "t", "fs", "output", "method", "rtol", "atol", "initial_state", "load_torque",
             "mean_mesh_stiffness", "mesh_damping_coefficient", "stiffness_ratio", "contact_lost", "back_contact",
