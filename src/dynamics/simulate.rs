@@ -3,6 +3,8 @@
 //! backlash events), and samples the dense output at t_k = k / fs (docs/dynamics.md §10, docs/integrator.md §5-7).
 
 use super::curve::StiffnessCurve;
+pub use super::intervals::{CHATTER_CAP, Chatter, Intervals};
+use super::intervals::Tracker;
 use super::model::{GearModel, Mode, State};
 pub use super::record::{Outputs, Record};
 use super::params::{DynamicsParams, LeverRadius, Load};
@@ -149,6 +151,13 @@ pub enum Method {
 /// is |h lambda| < ~6 for DOP853, so a ratio above 6 means the explicit method would be
 /// stability-limited: the problem is stiff.
 pub fn stiffness_ratio(model: &GearModel, z0: &State) -> f64 {
+    let (decay, oscillation) = linear_rates(model, z0);
+    decay / oscillation
+}
+
+/// The fastest decay rate (1/s) and the fastest oscillation (rad/s, at least 1) of the model
+/// linearised at `z0` at t = 0.
+pub fn linear_rates(model: &GearModel, z0: &State) -> (f64, f64) {
     let mode = model.mode_at(0.0, 1);
     let f0 = model.rhs(0.0, z0, &mode).0;
     let mut j = nalgebra::SMatrix::<f64, 16, 16>::zeros();
@@ -161,7 +170,7 @@ pub fn stiffness_ratio(model: &GearModel, z0: &State) -> f64 {
     let eig = j.complex_eigenvalues();
     let decay = eig.iter().map(|l| (-l.re).max(0.0)).fold(0.0, f64::max);
     let oscillation = eig.iter().map(|l| l.im.abs()).fold(0.0, f64::max).max(1.0);
-    decay / oscillation
+    (decay, oscillation)
 }
 
 /// Stiffness ratio above which `auto` picks Radau.
@@ -211,11 +220,12 @@ impl SimulationError {
 }
 
 /// Why one simulation failed: its input was refused (or its record could not be
-/// allocated), or the integrator stopped.
+/// allocated), the integrator stopped, or a strip of the per-pair path chattered.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseError {
     Model(GearError),
     Solver(SimulationError),
+    Chatter(Chatter),
 }
 
 impl From<GearError> for CaseError {
@@ -293,21 +303,33 @@ pub fn simulate(
     method: Method,
     cancel: &dyn Fn() -> bool,
 ) -> std::result::Result<Record, CaseError> {
+    simulate_capped(model, z0, sampling, method, cancel, None)
+}
+
+/// `simulate` with a fixed chatter cap (switches per strip and mesh period, no allowance for
+/// the excitation), for tests to stop an ordinary run; None: the model's cap.
+pub(crate) fn simulate_capped(
+    model: &GearModel,
+    z0: State,
+    sampling: &Sampling,
+    method: Method,
+    cancel: &dyn Fn() -> bool,
+    cap: Option<u32>,
+) -> std::result::Result<Record, CaseError> {
     sampling.end()?;
     let rec = Record::with_capacity(sampling.count, sampling.outputs)?;
     let options = Options { rtol: sampling.rtol, atol: sampling.atol, max_step: f64::INFINITY, max_steps: sampling.max_steps };
-    let result = match method {
+    match method {
         Method::Dop853 => {
             #[cfg(target_arch = "x86_64")]
             if crate::simd::use_avx2() {
                 // SAFETY: use_avx2 is true only on a CPU with AVX2.
-                return unsafe { run_dop853_avx2(model, z0, sampling, options, rec, cancel) }.map_err(CaseError::Solver);
+                return unsafe { run_dop853_avx2(model, z0, sampling, options, rec, cancel, cap) };
             }
-            run(model, z0, sampling, Dop853::new(options), rec, cancel)
+            run(model, z0, sampling, Dop853::new(options), rec, cancel, cap)
         }
-        Method::Radau => run(model, z0, sampling, Radau::new(options), rec, cancel),
-    };
-    result.map_err(CaseError::Solver)
+        Method::Radau => run(model, z0, sampling, Radau::new(options), rec, cancel, cap),
+    }
 }
 
 /// The same DOP853 run compiled for AVX2 (wider vector registers for the 16-state stage
@@ -323,8 +345,9 @@ fn run_dop853_avx2(
     options: Options<16>,
     rec: Record,
     cancel: &dyn Fn() -> bool,
-) -> std::result::Result<Record, SimulationError> {
-    run(model, z0, sampling, Dop853::new(options), rec, cancel)
+    cap: Option<u32>,
+) -> std::result::Result<Record, CaseError> {
+    run(model, z0, sampling, Dop853::new(options), rec, cancel, cap)
 }
 
 #[inline(always)]
@@ -335,7 +358,8 @@ fn run<S: SegmentSolver<16>>(
     mut solver: S,
     mut rec: Record,
     cancel: &dyn Fn() -> bool,
-) -> std::result::Result<Record, SimulationError> {
+    cap: Option<u32>,
+) -> std::result::Result<Record, CaseError> {
     let fs = sampling.fs;
     let k_first = sampling.first;
     // checked by simulate (Sampling::end)
@@ -363,6 +387,7 @@ fn run<S: SegmentSolver<16>>(
     // per-pair path: the previous segment's mode, whose pair states carry over to the pairs
     // still in contact
     let mut previous: Option<Mode> = None;
+    let mut strips = Tracker::new(model, &z0, k_first as f64 / fs, cap);
     // The mesh repeats itself: the first step that worked after each kind of breakpoint
     // last period is a better first guess than the step carried over the jump.
     let mut first_steps = vec![0.0; fractions.len()];
@@ -399,6 +424,7 @@ fn run<S: SegmentSolver<16>>(
         let mut mode = model.mode_at(0.5 * (t + tb), region);
         if per_pair {
             carry_states(model, &mut mode, previous.as_ref(), t, &z);
+            strips.enter(model, &mode, t)?;
             let states = &mode.state[..mode.elements];
             rec.contact_lost |= states.iter().all(|&s| s == 0);
             rec.back_contact |= states.iter().any(|&s| s == -1);
@@ -462,7 +488,7 @@ fn run<S: SegmentSolver<16>>(
                     },
                     cancel,
                 )
-                .map_err(|error| SimulationError { error })?;
+                .map_err(|error| CaseError::Solver(SimulationError { error }))?;
             t = end.t;
             z = end.y;
             if first_of_segment && end.first_step > 0.0 {
@@ -488,6 +514,7 @@ fn run<S: SegmentSolver<16>>(
                         let states = &mode.state[..mode.elements];
                         rec.contact_lost |= states.iter().all(|&s| s == 0);
                         rec.back_contact |= states.iter().any(|&s| s == -1);
+                        strips.event(model, &before, &mode, t)?;
                     } else {
                         rec.events += 1;
                         region = switch(region, i);
@@ -504,6 +531,7 @@ fn run<S: SegmentSolver<16>>(
             previous = Some(mode);
         }
     }
+    rec.intervals = strips.finish(model, t_stop)?;
     rec.stats = solver.stats();
     Ok(rec)
 }

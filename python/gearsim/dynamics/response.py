@@ -17,6 +17,8 @@ from ..errors import FileFormatError, ParameterError, ParameterTypeError, Signal
 from ..stiffness.crack import Crack
 from ..stiffness.faults import BrokenTooth, ChippedTooth, Spall, fault_from_dict
 from ..stiffness.mesh import MeshStiffness
+from .intervals import FIELDS as _INTERVAL_FIELDS
+from .intervals import ContactIntervals
 from .speed import SpeedProfile
 from .system import System
 
@@ -131,6 +133,10 @@ class Response:
         back flanks carry; ``back_contact`` is then True when u < 0 at one of the kernel's
         samples (the record's, at 5 fs for ``output="measured"``), so a back contact
         between samples or in the transient is not seen. ``contact_lost`` stays False there.
+    open_intervals : ContactIntervals
+        Per-pair contact only (docs/real_gears.md §2.6): when each tooth pair (or strip of
+        a spalled pair) stood open or on its back flank, within the record's span; empty
+        on the aggregate path (ideal teeth), which reports only ``contact_lost``.
     stats : dict
         Solver work: right-hand-side evaluations, accepted and rejected steps, segments.
     outputs : tuple of str or None
@@ -168,6 +174,7 @@ class Response:
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     speed: SpeedProfile | None = None
     faults: tuple[Spall | ChippedTooth | BrokenTooth, ...] = ()
+    open_intervals: ContactIntervals = field(default_factory=ContactIntervals.empty, repr=False)
 
     def _not_kept(self, name: str) -> SignalNotKeptError:
         kept = tuple(self.outputs or ())
@@ -299,7 +306,8 @@ class Response:
         return getattr(self, name)
 
     def to_dict(self) -> dict[str, Any]:
-        """Arrays, inputs and solver statistics as plain objects (``crack`` as a dict)."""
+        """Arrays, inputs and solver statistics as plain objects (``crack`` as a dict,
+        ``open_intervals`` as a dict of its arrays)."""
         out = {k: getattr(self, k) for k in (
             "t", "fs", "output", "method", "rtol", "atol", "initial_state", "load_torque",
             "mean_mesh_stiffness", "mesh_damping_coefficient", "stiffness_ratio", "contact_lost", "back_contact",
@@ -310,6 +318,7 @@ class Response:
         out["crack"] = None if self.crack is None else self.crack.to_dict()
         out["speed"] = None if self.speed is None else self.speed.to_dict()
         out["faults"] = [f.to_dict() for f in self.faults]
+        out["open_intervals"] = self.open_intervals.to_dict()
         return out
 
     def save(self, path: str | Path) -> Path:
@@ -417,9 +426,17 @@ def _from_record(rec: Any) -> Response | MeshStiffness:
             arrays={k: arrays[k] for k in ARRAYS if k in arrays},
             speed=None if meta.get("speed") is None else SpeedProfile.from_dict(meta["speed"]),  # absent before speed=
             faults=tuple(fault_from_dict(f) for f in meta.get("faults", ())),  # absent before faults=
+            open_intervals=_intervals_of(arrays),
         )
     except KeyError as e:
         raise rec.fail(f"it lacks the entry {e.args[0]!r}") from None
     except (TypeError, ValueError) as e:  # a parameter the current classes refuse
         raise rec.fail(f"its parameters do not build a Response ({e})") from None
 
+
+
+def _intervals_of(arrays: dict[str, np.ndarray]) -> ContactIntervals:
+    """The saved ``open_intervals``; none in files written before they were recorded."""
+    if "open_intervals.t_open" not in arrays:
+        return ContactIntervals.empty()
+    return ContactIntervals.from_dict({k: arrays[f"open_intervals.{k}"] for k in _INTERVAL_FIELDS})
