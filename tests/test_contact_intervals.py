@@ -18,6 +18,14 @@ from gearsim.dynamics.batch import _with_case
 from gearsim.dynamics.intervals import FIELDS, ContactIntervals
 from gearsim.errors import ContactChatter, SolverError
 
+# the separating case runs grade 6 pitch deviations without backlash on purpose, so that pairs
+# touch their back flanks (test_real_gears_inputs.py), and a broken tooth's free flight is
+# warned about (test_fault_dynamics.py): both warnings are expected here
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning"),
+    pytest.mark.filterwarnings("ignore:.* leaves the mesh with no tooth pair in contact:gearsim.errors.ValidityWarning"),
+]
+
 PAIR = gearsim.GearPair.paper()
 Z1, Z2 = PAIR.pinion.teeth, PAIR.wheel.teeth
 DURATION = 0.03

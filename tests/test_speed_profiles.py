@@ -2,6 +2,7 @@
 its exact inverse, constant speed bit for bit today's record, a run-up whose mesh line
 follows the speed, the feed-forward, the tachometer, and bad input."""
 import math
+import re
 import warnings
 
 import numpy as np
@@ -317,7 +318,14 @@ WHEEL_SIDE = (25 / 30) ** 2 * (PAPER.wheel_inertia + PAPER.load_inertia)  # kg m
     gearsim.SpeedProfile.table([0, 0.01, 0.05], [2400, 2500, 900]),
 ])
 def test_the_steepest_rate_is_the_profile_s(profile):
-    assert profile._max_rate() == pytest.approx(steepest(profile), rel=1e-4)
+    # at a motor torque of 1e-6 N m every profile warns, naming the steepest rate (4 digits)
+    with pytest.warns(ValidityWarning, match="mesh force reverses") as record:
+        gearsim.simulate(PAPER.replace(motor_torque=1e-6), duration=0.002, fs=40000.0, speed=profile, outputs=("y_p",))
+    (rate,) = [float(re.search(r"at up to (\S+) rad/s\^2", str(w.message)).group(1)) for w in record
+               if "mesh force reverses" in str(w.message)]
+    # 4 significant digits printed: within 5e-4 relative of the closed form; the finite
+    # differences on the 1 us grid agree with it to about 1e-6
+    assert rate == pytest.approx(steepest(profile), rel=6e-4)
 
 
 def test_a_profile_asking_more_torque_than_the_motor_warns_naming_the_numbers():
@@ -327,7 +335,7 @@ def test_a_profile_asking_more_torque_than_the_motor_warns_naming_the_numbers():
     with pytest.warns(ValidityWarning) as record:
         gearsim.simulate(PAPER, duration=0.002, fs=100000.0, speed=sine, outputs=("y_p",))
     (message,) = [str(w.message) for w in record]
-    assert message.startswith("speed = SpeedProfile(kind='sinusoidal', rpm=(1500.0, 200.0)")
+    assert message.startswith("speed (the SpeedProfile) changes the speed at up to 1.316e+05 rad/s^2")
     assert f"{torque:.4g} N m" in message and f"{torque / 20:.3g} times motor_torque = 20.0 N m" in message
     assert "mesh force reverses" in message and "1008 N m" in message  # the motor's feed-forward, I_tot x rate
     # simulate_many (and the sweep, through the same preparation) meets the same check

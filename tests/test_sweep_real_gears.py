@@ -276,3 +276,42 @@ def test_indicators_of_the_synchronous_average_are_refused_at_varying_speed():
         _resolve(BASE, 0, ramp, gearsim.Features(indicators=("rms", "fm4")), False)
     _resolve(BASE, 0, ramp, F, False)  # the record's own statistics are fine
     _resolve(BASE, 0, {"duration": 0.05}, gearsim.Features(indicators=("fm4",)), False)
+
+
+def test_a_grid_multiplies_each_fault_kind_and_profile_by_its_own_parameters():
+    from gearsim.sweep.cases import _cases_of
+
+    cases = _cases_of({"fault": ["none", "chipped_tooth", "broken_tooth"], "chip_height": [0.5e-3, 1e-3],
+                       "fault_tooth": [0, 3], "motor_torque": 20.0})
+    assert cases == [{"fault": "none", "motor_torque": 20.0},
+                     {"fault": "chipped_tooth", "chip_height": 0.5e-3, "fault_tooth": 0, "motor_torque": 20.0},
+                     {"fault": "chipped_tooth", "chip_height": 0.5e-3, "fault_tooth": 3, "motor_torque": 20.0},
+                     {"fault": "chipped_tooth", "chip_height": 1e-3, "fault_tooth": 0, "motor_torque": 20.0},
+                     {"fault": "chipped_tooth", "chip_height": 1e-3, "fault_tooth": 3, "motor_torque": 20.0},
+                     {"fault": "broken_tooth", "fault_tooth": 0, "motor_torque": 20.0},
+                     {"fault": "broken_tooth", "fault_tooth": 3, "motor_torque": 20.0}]
+    speeds = _cases_of({"speed_profile": ["constant", "ramp"], "pinion_rpm": [1200.0, 2400.0],
+                        "start_rpm": 1200.0, "end_rpm": [2400.0, 3000.0]})
+    assert speeds == [{"speed_profile": "constant", "pinion_rpm": 1200.0},
+                      {"speed_profile": "constant", "pinion_rpm": 2400.0},
+                      {"speed_profile": "ramp", "start_rpm": 1200.0, "end_rpm": 2400.0},
+                      {"speed_profile": "ramp", "start_rpm": 1200.0, "end_rpm": 3000.0}]
+    # without a speed_profile axis pinion_rpm is an ordinary axis
+    assert len(_cases_of({"pinion_rpm": [1200.0, 2400.0], "chip_height": 1e-3})) == 2
+
+
+def test_a_grid_axis_that_applies_to_no_case_is_refused():
+    with pytest.raises(ParameterError, match=r"chip_height = 0\.001 does not apply to this case: fault = 'spall'"):
+        gearsim.sweep(BASE, {"fault": "spall", "chip_height": 1e-3, "spall_position": 7.5e-3, "spall_length": 1e-3,
+                             "spall_width": 5e-3, "spall_depth": 2e-5}, features=F, progress=False)
+    with pytest.raises(ParameterError, match=r"start_rpm = 1000\.0 does not apply to this case"):
+        gearsim.sweep(BASE, {"start_rpm": 1000.0, "motor_torque": [10.0, 20.0]}, features=F, progress=False)
+
+
+def test_a_mixed_fault_grid_runs_and_leaves_the_healthy_cases_tooth_empty():
+    ds = gearsim.sweep(BASE, {"fault": ["none", "broken_tooth"], "fault_tooth": 2, "duration": 0.03},
+                       features=F, progress=False)
+    assert ds.fault.values.tolist() == ["none", "broken_tooth"]
+    assert math.isnan(ds.fault_tooth.values[0]) and ds.fault_tooth.values[1] == 2
+    assert float(ds["kurtosis"][1]) == features_of(BASE, faults=[gearsim.BrokenTooth(tooth=2)])["kurtosis"]
+    assert float(ds["kurtosis"][0]) == features_of(BASE)["kurtosis"]

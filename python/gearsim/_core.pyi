@@ -45,6 +45,7 @@ __all__ = [
     "simulate_many",
     "check_design_torque",
     "check_torque",
+    "relief_design_bounds",
     "iso_minimum_backlash",
     "static_transmission_error",
     "transmission_error_map",
@@ -401,5 +402,8 @@ def transmission_error_map(
     faults: Sequence[_FaultLike] = ...,
 ) -> dict[str, npt.NDArray[np.float64]]: ...  # peak_to_peak, mean: (modifications, torques)
 def check_design_torque(torque: float) -> None: ...
+def relief_design_bounds(
+    pinion: _GearLike, wheel: _GearLike, max_length: float | None, max_relief: float | None
+) -> tuple[float, float | None, list[str]]: ...  # m, m, warnings
 def iso_minimum_backlash(pinion: _GearLike, wheel: _GearLike) -> float: ...  # m, the whole gap
 def check_torque(pinion: _GearLike, wheel: _GearLike, name: str, torque: float) -> list[str]: ...  # N mm warnings

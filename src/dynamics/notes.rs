@@ -1,10 +1,13 @@
 //! Notes on the model's limits that one simulation runs into, returned as warning texts (the
 //! Python layer emits them as `ValidityWarning` when it prepares the run): a mesh without
-//! backlash on teeth with pitch deviations, and the free flight a broken tooth leaves. Pure:
-//! no pyo3; nothing here changes what is integrated.
+//! backlash on teeth with pitch deviations, the free flight a broken tooth leaves, and a speed
+//! profile steeper than the motor can follow. Pure: no pyo3; nothing here changes what is
+//! integrated.
 
 use super::batch::Case;
 use super::contact::{self, PairContact};
+use super::params::DynamicsParams;
+use super::speed::SpeedProfile;
 use crate::error::{Result, general, real};
 use crate::stiffness::geometry::PairGeometry;
 
@@ -22,6 +25,41 @@ pub fn iso_minimum_backlash(a: f64, m: f64) -> f64 {
 fn has_pitch_deviations(c: &PairContact) -> bool {
     let Some(s) = &c.separation else { return false };
     [&s.pinion, &s.wheel].iter().any(|g| g.errors.as_ref().is_some_and(|t| t.pitch_position.iter().any(|&p| p != 0.0)))
+}
+
+/// The wheel side's inertial torque rho^2 (J_g + J_l) max|dOmega/dt| a speed profile may ask
+/// for, as a multiple of the motor torque, before a run is warned about. At 1 the nominal mesh
+/// force (T_m + rho^2 (J_g + J_l) dOmega/dt) / R_bp reaches 0 at the steepest fall of the speed
+/// (twice its constant-speed value at the steepest rise): beyond it the teeth are driven on
+/// their back flanks, which a speed input seldom means (rad/s^2 for rev/min per s, or a
+/// frequency in rad/s, make the rate 10 to 60 times too large).
+pub const INERTIAL_TORQUE_MAX: f64 = 1.0;
+
+/// The note on a profile whose inertial torque exceeds `INERTIAL_TORQUE_MAX` times the motor
+/// torque, for a pair of speed ratio `rho` = Z1 / Z2 (none otherwise).
+pub fn inertial_torque_note(params: &DynamicsParams, rho: f64, speed: &SpeedProfile) -> Option<String> {
+    let rate = speed.max_rate();
+    let wheel_side = rho * rho * (params.wheel_inertia + params.load_inertia);
+    let torque = wheel_side * rate;
+    if !(torque > INERTIAL_TORQUE_MAX * params.motor_torque) {
+        return None;
+    }
+    let drive_line = params.motor_inertia + params.pinion_inertia + wheel_side;
+    Some(format!(
+        "speed (the SpeedProfile) changes the speed at up to {} rad/s^2: the wheel side's inertial torque {} N m \
+         (rho^2 (J_g + J_l) = {} kg m^2 times that rate) is {} times motor_torque = {} N m (more than {}), so the \
+         nominal mesh force reverses while the speed falls and more than doubles while it rises, and the motor feeds \
+         forward up to {} N m (the drive line's {} kg m^2); are the speeds in rev/min and the times in s, the \
+         frequency in Hz?",
+        general(rate, 4),
+        general(torque, 4),
+        general(wheel_side, 4),
+        general(torque / params.motor_torque, 3),
+        real(params.motor_torque),
+        general(INERTIAL_TORQUE_MAX, 6),
+        general(drive_line * rate, 4),
+        general(drive_line, 4)
+    ))
 }
 
 /// The notes for `case`, after the checks of `check_case` (its inputs are valid).
@@ -45,6 +83,8 @@ pub fn case_notes(case: &Case) -> Result<Vec<String>> {
     if let Some(note) = faults.as_ref().and_then(|f| f.free_flight_note()) {
         out.push(note);
     }
+    let rho = case.pinion.teeth as f64 / case.wheel.teeth as f64;
+    out.extend(case.speed.as_ref().and_then(|p| inertial_torque_note(&case.params, rho, p)));
     Ok(out)
 }
 

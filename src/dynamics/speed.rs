@@ -123,6 +123,21 @@ impl SpeedProfile {
         self.omega(0.0)
     }
 
+    /// The largest |dOmega/dt| (rad/s^2), closed form: 0 at constant speed, the slope of a
+    /// ramp or of the steepest piece of a table, 2 pi f times the amplitude of a sinusoid.
+    pub fn max_rate(&self) -> f64 {
+        match self {
+            SpeedProfile::Constant(_) => 0.0,
+            SpeedProfile::Ramp { start, end, duration } => (end - start).abs() / duration,
+            SpeedProfile::Sinusoidal { amplitude, frequency, .. } => 2.0 * PI * frequency * amplitude,
+            SpeedProfile::Table { times, speeds, .. } => times
+                .windows(2)
+                .zip(speeds.windows(2))
+                .map(|(t, w)| (w[1] - w[0]).abs() / (t[1] - t[0]))
+                .fold(0.0, f64::max),
+        }
+    }
+
     /// The highest speed the profile reaches (rad/s).
     pub fn maximum(&self) -> f64 {
         match self {
@@ -303,6 +318,21 @@ mod tests {
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs()
+    }
+
+    #[test]
+    fn the_steepest_rate_is_the_largest_omega_dot() {
+        let profiles = [
+            SpeedProfile::from_rpm("ramp", &[600.0, 3000.0], &[0.05], 0.0).unwrap(),
+            SpeedProfile::from_rpm("sinusoidal", &[2400.0, 600.0], &[], 10.0).unwrap(),
+            SpeedProfile::from_rpm("table", &[2400.0, 2500.0, 900.0], &[0.0, 0.01, 0.05], 0.0).unwrap(),
+        ];
+        for p in &profiles {
+            // omega_dot on a 1 us grid: exact on the linear pieces, within (w dt)^2 of the peak on the sinusoid
+            let sampled = (0..200_000).map(|k| p.omega_dot(k as f64 * 1e-6).abs()).fold(0.0, f64::max);
+            assert!(rel(p.max_rate(), sampled) < 1e-9, "{p:?}: {} vs {sampled}", p.max_rate());
+        }
+        assert_eq!(SpeedProfile::Constant(100.0).max_rate(), 0.0);
     }
 
     #[test]

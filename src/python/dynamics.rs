@@ -207,7 +207,8 @@ pub fn check_case(py: Python<'_>, case: PyCase) -> PyResult<f64> {
 
 /// The notes on the model's limits that this run meets (docs/dynamics.md §10, faults.md §4),
 /// as warning texts: no backlash on teeth with pitch deviations, the free flight of a broken
-/// tooth. Checks the case as `check_case` does.
+/// tooth, a speed profile steeper than the motor torque can follow. Checks the case as
+/// `check_case` does.
 #[pyfunction]
 pub fn case_notes(py: Python<'_>, case: PyCase) -> PyResult<Vec<String>> {
     let case = case_of(&case).map_err(|e| to_py(py, e))?;

@@ -36,5 +36,8 @@ mod _core {
 
     // the loaded static transmission error (docs/real_gears.md §7)
     #[pymodule_export]
-    use super::stiffness::{check_design_torque, check_torque, iso_minimum_backlash, static_transmission_error, transmission_error_map};
+    use super::stiffness::{
+        check_design_torque, check_torque, iso_minimum_backlash, relief_design_bounds, static_transmission_error,
+        transmission_error_map,
+    };
 }

@@ -460,6 +460,21 @@ pub fn iso_minimum_backlash(py: Python<'_>, pinion: PyGear, wheel: PyGear) -> Py
     Ok(crate::dynamics::notes::iso_minimum_backlash(pair.centre_distance, pair.pinion.spec.module))
 }
 
+/// The largest relief length and amount (m) of a tip relief design, and its warnings
+/// (`transmission::relief_design_bounds`).
+#[pyfunction]
+#[pyo3(signature = (pinion, wheel, max_length, max_relief))]
+pub fn relief_design_bounds(
+    py: Python<'_>,
+    pinion: PyGear,
+    wheel: PyGear,
+    max_length: Option<f64>,
+    max_relief: Option<f64>,
+) -> PyResult<(f64, Option<f64>, Vec<String>)> {
+    let pair = PairGeometry::new(pinion.spec(), wheel.spec()).map_err(|e| to_py(py, e))?;
+    transmission::relief_design_bounds(&pair, max_length, max_relief).map_err(|e| to_py(py, e))
+}
+
 /// Checks a relief design torque (N m, finite and > 0).
 #[pyfunction]
 pub fn check_design_torque(py: Python<'_>, torque: f64) -> PyResult<()> {

@@ -77,17 +77,10 @@ impl Modification {
     /// Amounts far above any real relief (more than 5 % of the module, about 100 um on a
     /// 2 mm module where 5-30 um is usual), most likely mm given for m.
     pub fn implausible(&self, module: f64) -> Vec<String> {
-        let mut out = Vec::new();
-        for (name, v) in [("tip_relief", self.tip_relief), ("root_relief", self.root_relief)] {
-            if v > 0.05 * module {
-                out.push(format!(
-                    "{name} = {} m is more than 5 % of the module ({} m): relief amounts are micrometres (1e-6 m); was it given in mm?",
-                    real(v),
-                    real(module)
-                ));
-            }
-        }
-        out
+        [("tip_relief", self.tip_relief), ("root_relief", self.root_relief)]
+            .into_iter()
+            .filter_map(|(name, v)| implausible_relief(name, v, module))
+            .collect()
     }
 
     /// The ranges that need the pair: tip and root relief together cover at most the path of
@@ -509,6 +502,18 @@ pub fn static_deflection(k: &[f64], e: &[f64], force: f64) -> f64 {
         }
     }
     f64::INFINITY
+}
+
+/// A relief amount `v` (m), given as `name`, of more than 5 % of the module (about 100 um on a
+/// 2 mm module, where 5-30 um is usual): most likely mm given for m.
+pub fn implausible_relief(name: &str, v: f64, module: f64) -> Option<String> {
+    (v > 0.05 * module).then(|| {
+        format!(
+            "{name} = {} m is more than 5 % of the module ({} m): relief amounts are micrometres (1e-6 m); was it given in mm?",
+            real(v),
+            real(module)
+        )
+    })
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@
 use super::faults::{Slices, gcd};
 use super::geometry::PairGeometry;
 use super::mesh::PairModel;
-use super::separation::{GearSurface, Modification, Separation, static_deflection};
+use super::separation::{GearSurface, Modification, Separation, implausible_relief, static_deflection};
 use crate::error::{GearError, Result, general, real};
 
 /// Tangential load per face width (N/m) above which a pinion torque is taken for a unit slip:
@@ -402,6 +402,40 @@ pub fn check_design_torque(torque: f64) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The largest relief length (m along the line of action) and amount (m; None: no cap) a tip
+/// relief design may return, and the warnings about them. The length is 0 < L <= g_alpha,
+/// the path of contact, by default the long relief (eps_alpha - 1) p_b; the amount is > 0
+/// and warned about above 5 % of the module, as a `ToothModification` amount is.
+pub fn relief_design_bounds(
+    pair: &PairGeometry,
+    max_length: Option<f64>,
+    max_relief: Option<f64>,
+) -> Result<(f64, Option<f64>, Vec<String>)> {
+    let path = pair.contact_end - pair.contact_start;
+    let length = match max_length {
+        None => (pair.contact_ratio - 1.0) * pair.base_pitch,
+        Some(l) if l > 0.0 && l <= path => l,
+        Some(l) => {
+            return Err(GearError::parameter(
+                "max_length",
+                l,
+                format!(
+                    "a length 0 < max_length <= g_alpha = {} m (the path of contact of this pair, along the line of action)",
+                    general(path, 6)
+                ),
+            ));
+        }
+    };
+    let mut warnings = Vec::new();
+    if let Some(a) = max_relief {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(GearError::parameter("max_relief", a, "a finite number > 0 (m)"));
+        }
+        warnings.extend(implausible_relief("max_relief", a, pair.pinion.spec.module));
+    }
+    Ok((length, max_relief, warnings))
 }
 
 #[cfg(test)]

@@ -212,3 +212,23 @@ fn bad_inputs_are_named() {
     assert_eq!(name(run(20.0, 200, 0)), "periods");
     assert!(check_design_torque(0.0).is_err() && check_design_torque(20.0).is_ok());
 }
+
+#[test]
+fn relief_design_bounds_default_to_the_long_relief_and_name_bad_caps() {
+    let pair = &paper(None).geometry;
+    let path = pair.contact_end - pair.contact_start;
+    let (length, amount, warnings) = relief_design_bounds(pair, None, None).unwrap();
+    assert_eq!((length, amount), ((pair.contact_ratio - 1.0) * pair.base_pitch, None));
+    assert!(warnings.is_empty());
+    assert_eq!(relief_design_bounds(pair, Some(path), Some(3e-6)).unwrap(), (path, Some(3e-6), vec![]));
+    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY, 3.0] {
+        let e = relief_design_bounds(pair, Some(bad), None).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("max_length = {} is out of range: a length 0 < max_length <= g_alpha = ", real(bad))), "{e}");
+    }
+    for bad in [0.0, -2e-6, f64::NAN, f64::INFINITY] {
+        let e = relief_design_bounds(pair, None, Some(bad)).unwrap_err().to_string();
+        assert_eq!(e, format!("max_relief = {} is out of range: a finite number > 0 (m)", real(bad)));
+    }
+    let (_, _, w) = relief_design_bounds(pair, None, Some(5e-3)).unwrap();
+    assert!(w.len() == 1 && w[0].starts_with("max_relief = 0.005 m is more than 5 % of the module (0.002 m)"), "{w:?}");
+}

@@ -182,33 +182,6 @@ def simulate(
     return job.finish(_core.simulate(job), at_start_speed=True)
 
 
-#: The wheel side's inertial torque rho^2 (J_g + J_l) max|dOmega/dt| a speed profile may ask
-#: for, as a multiple of the motor torque, before :func:`simulate` warns. At 1 the nominal
-#: mesh force (T_m + rho^2 (J_g + J_l) dOmega/dt) / R_bp reaches 0 at the steepest fall of the
-#: speed (twice its constant-speed value at the steepest rise): beyond it the teeth are driven
-#: on their back flanks, which a speed input seldom means (rad/s^2 for rev/min per s, or a
-#: frequency in rad/s, make the rate 10 to 60 times too large).
-_INERTIAL_TORQUE_MAX = 1.0
-
-
-def _speed_warnings(system: System, speed: SpeedProfile) -> list[str]:
-    """The warning for a profile whose inertial torque exceeds :data:`_INERTIAL_TORQUE_MAX`
-    times ``system.motor_torque`` (none otherwise)."""
-    rate = speed._max_rate()
-    rho = system.pair.pinion.teeth / system.pair.wheel.teeth
-    wheel_side = rho * rho * (system.wheel_inertia + system.load_inertia)
-    torque = wheel_side * rate
-    if not torque > _INERTIAL_TORQUE_MAX * system.motor_torque:
-        return []
-    drive_line = system.motor_inertia + system.pinion_inertia + wheel_side
-    return [f"speed = {speed!r} changes the speed at up to {rate:.4g} rad/s^2: the wheel side's inertial torque "
-            f"{torque:.4g} N m (rho^2 (J_g + J_l) = {wheel_side:.4g} kg m^2 times that rate) is "
-            f"{torque / system.motor_torque:.3g} times motor_torque = {system.motor_torque} N m (more than "
-            f"{_INERTIAL_TORQUE_MAX:g}), so the nominal mesh force reverses while the speed falls and more than doubles "
-            f"while it rises, and the motor feeds forward up to {drive_line * rate:.4g} N m (the drive line's "
-            f"{drive_line:.4g} kg m^2); are the speeds in rev/min and the times in s, the frequency in Hz?"]
-
-
 def _at_start_speed(system: System, speed: SpeedProfile | None) -> System:
     """``system`` at the profile's speed at t = 0, the speed the run used (itself without a
     profile, or when it has that speed already)."""
@@ -331,8 +304,6 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
     f_mesh = system.mesh_frequency if speed is None else system.pair.mesh_frequency(speed.max_rpm)
     if fs < 2 * f_mesh:
         raise ParameterError(f"fs = {fs} is out of range: fs >= 2 x mesh frequency = {2 * f_mesh} Hz")
-    if speed is not None:
-        v.warn_validity(_speed_warnings(system, speed))
     transient = v.real("transient", transient, "a time >= 0 (s)")
     if transient < 0:
         raise ParameterError(f"transient = {transient} is out of range: a time >= 0 (s)")
@@ -376,7 +347,8 @@ def _prepare(system, duration, fs=20000.0, crack=None, friction=None, backlash=N
                          need, job.memory_limit,
                          'shorten the duration, lower fs (the samples kept per second, at least 2 x the mesh frequency) '
                          'or keep only the signals needed with outputs=("y_p_acc", ...)')
-    # the model limits this run meets (no backlash on pitch deviations, a broken tooth's free flight)
+    # the model limits this run meets (no backlash on pitch deviations, a broken tooth's free
+    # flight, a profile steeper than the motor torque can follow)
     v.warn_validity(_core.case_notes(job))
     return job
 

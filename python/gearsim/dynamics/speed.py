@@ -118,20 +118,6 @@ class SpeedProfile:
             return self.rpm[0] + self.rpm[1]
         return max(self.rpm)
 
-    def _max_rate(self) -> float:
-        """The largest |dOmega/dt| of the profile (rad/s^2), closed form: 0 at constant
-        speed, the slope of a ramp or of the steepest piece of a table, 2 pi f times the
-        amplitude of a sinusoid."""
-        per_rpm = 2.0 * math.pi / 60.0
-        if self.kind == "ramp":
-            return abs(self.rpm[1] - self.rpm[0]) * per_rpm / self.times[0]
-        if self.kind == "sinusoidal":
-            return 2.0 * math.pi * self.frequency * self.rpm[1] * per_rpm
-        if self.kind == "table" and len(self.rpm) > 1:
-            return max(abs(b - a) / (tb - ta) for a, b, ta, tb in
-                       zip(self.rpm, self.rpm[1:], self.times, self.times[1:])) * per_rpm
-        return 0.0
-
     def angle(self, t: Any) -> Any:
         """The nominal pinion angle Theta(t) = integral of Omega from 0 to t (rad), closed
         form; ``t`` in s, a scalar or an array."""

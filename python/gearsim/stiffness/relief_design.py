@@ -10,7 +10,7 @@ import numpy as np
 from .. import _core
 from .. import _validate as v
 from .._progress import bar as _bar
-from ..errors import ParameterError, ParameterTypeError
+from ..errors import ParameterTypeError
 from .geometry import GearPair
 from .mesh import pair_stiffness
 from .modification import ReliefShape, ToothModification
@@ -31,23 +31,11 @@ _PROGRESS_DELAY = 1.0
 
 def _bounds(pair: GearPair, max_length: object, max_relief: object) -> tuple[float, float | None]:
     """The largest relief length (m; default the long relief (eps_alpha - 1) p_b) and amount
-    (m, or None: no cap) the search may return."""
-    path = pair.contact_end - pair.contact_start
-    if max_length is None:
-        length = (pair.contact_ratio - 1.0) * pair.base_pitch
-    else:
-        length = v.number("max_length", max_length)
-        if not 0.0 < length <= path:
-            raise ParameterError(f"max_length = {length} is out of range: a length 0 < max_length <= g_alpha = {path:.6g} m "
-                                 "(the path of contact of this pair, along the line of action)")
-    if max_relief is None:
-        return length, None
-    amount = v.positive("max_relief", max_relief, "m")
-    module = pair.pinion.module
-    # the threshold of the kernel's warning on a ToothModification amount
-    if amount > 0.05 * module:
-        v.warn_validity([(f"max_relief = {amount} m is more than 5 % of the module ({module} m): relief amounts are "
-                          "micrometres (1e-6 m); was it given in mm?")])
+    (m, or None: no cap) the search may return, checked by the kernel."""
+    length = None if max_length is None else v.number("max_length", max_length)
+    amount = None if max_relief is None else v.number("max_relief", max_relief)
+    length, amount, warnings = _core.relief_design_bounds(pair.pinion, pair.wheel, length, amount)
+    v.warn_validity(warnings)
     return length, amount
 
 

@@ -90,8 +90,12 @@ class _Case:
             if name in _ERRORS:
                 return None if pinion.errors is None else getattr(pinion.errors, "grade" if name == "iso_grade" else "seed")
             return getattr(pinion.modification or ToothModification(), _RELIEF[name])
-        if name in _FAULT:  # a fault's sizes are set by every case that has one
-            return "none" if name == "fault" else "pinion" if name == "fault_gear" else 0 if name == "fault_tooth" else math.nan
+        if name in _FAULT:  # a fault's sizes are set by every case that has one; no fault, no tooth
+            if name == "fault":
+                return "none"
+            if name in ("fault_tooth", "fault_gear") and self.parameters.get("fault", "none") != "none":
+                return 0 if name == "fault_tooth" else "pinion"
+            return math.nan
         if name in _SPEED:  # a profile's parameters are set by every case that has one
             return "constant" if name == "speed_profile" else math.nan
         if name in _SIMULATE:
@@ -121,7 +125,7 @@ def _cases_of(grid_or_cases: Any) -> list[dict[str, Any]]:
             if not seq:
                 raise ParameterError(f"grid_or_cases[{name!r}] = {values!r} is empty: give at least one value")
             axes[name] = [_scalar(name, name, x) for x in seq]
-        return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+        return _grid_cases(axes)
     if isinstance(grid_or_cases, (str, bytes)) or not isinstance(grid_or_cases, Iterable):
         raise ParameterTypeError(f"grid_or_cases must be a dict of values or a sequence of dicts, got {type(grid_or_cases).__name__}")
     cases = []
@@ -132,6 +136,40 @@ def _cases_of(grid_or_cases: Any) -> list[dict[str, Any]]:
     if not cases:
         raise ParameterError("grid_or_cases = [] is empty: give at least one case")
     return cases
+
+
+def _applies(name: str, case: Mapping[str, Any]) -> bool | None:
+    """Whether the grid axis ``name`` applies to ``case`` given its fault kind and speed
+    profile; None for an axis that applies to every case (pinion_rpm: to all but a ramp)."""
+    fault, profile = case.get("fault", "none"), case.get("speed_profile", "constant")
+    if name in ("fault_tooth", "fault_gear"):
+        return fault != "none"
+    if name in _FAULT[3:]:
+        return name in _FAULTS.get(fault, {})
+    if name in _SPEED[1:]:
+        return name in _SPEEDS.get(profile, ())
+    return None if name != "pinion_rpm" else profile != "ramp"
+
+
+def _grid_cases(axes: dict[str, list[Any]]) -> list[dict[str, Any]]:
+    """The Cartesian product of a grid's axes, where a fault's sizes multiply only the cases of
+    that kind and a speed profile's parameters only the cases of that profile: a grid of
+    ``fault = ["none", "chipped_tooth"]`` and two ``chip_height`` is three cases. An axis that
+    applies to none of the cases stays on all of them, so the case check refuses it by name."""
+    # pinion_rpm is a ramp's mean, not a parameter: it multiplies only the other profiles
+    base = {k: x for k, x in axes.items()
+            if _applies(k, {}) is None or (k == "pinion_rpm" and "speed_profile" not in axes)}
+    conditional = {k: x for k, x in axes.items() if k not in base}
+    cases: list[dict[str, Any]] = []
+    for combo in itertools.product(*base.values()):
+        case = dict(zip(base, combo))
+        own = {k: x for k, x in conditional.items() if _applies(k, case)}
+        cases.extend({**case, **dict(zip(own, c))} for c in itertools.product(*own.values()))
+    used = {k for c in cases for k in c}
+    stray = {k: x for k, x in conditional.items() if k not in used}
+    if stray:
+        cases = [{**c, **dict(zip(stray, x))} for c in cases for x in itertools.product(*stray.values())]
+    return [{k: c[k] for k in axes if k in c} for c in cases]
 
 
 def _not_for(name: str, value: Any, why: str) -> ParameterError:

@@ -84,8 +84,12 @@ def sweep(
       ``transfer_damping``, ``noise_level`` (noise RMS over signal RMS) and ``noise_seed``
       (default: derived from the case, so reruns draw the same noise).
 
-    A parameter that does not apply to its case (``start_rpm`` without a ramp, ``error_seed``
-    with ideal teeth) is refused rather than ignored. None is a value for ``iso_grade`` and for
+    In a grid, a fault's sizes (and ``fault_tooth``, ``fault_gear``) multiply only the cases of
+    their kind, and a profile's parameters only the cases of that profile (``pinion_rpm`` all
+    but the ramps): ``{"fault": ["none", "chipped_tooth"], "chip_height": [0.5e-3, 1e-3]}`` is
+    three cases. Otherwise a parameter that does not apply to its case (``start_rpm`` without
+    a ramp, ``error_seed`` with ideal teeth) is refused rather than ignored; a healthy case's
+    ``fault_tooth`` and ``fault_gear`` are NaN in the results, as a healthy case's crack's are. None is a value for ``iso_grade`` and for
     the parameters whose default is None (``noise_seed``, ``transfer_frequency``, ``atol``,
     ``outputs``).
 
