@@ -75,7 +75,7 @@ impl GearError {
 
 /// A string as Python's `repr` prints it (single quotes), so messages read the same whether
 /// Python or Rust raised them.
-fn quoted(s: &str) -> String {
+pub(crate) fn quoted(s: &str) -> String {
     format!("'{}'", s.replace('\\', "\\\\").replace('\'', "\\'"))
 }
 

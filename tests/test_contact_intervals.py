@@ -181,6 +181,24 @@ def test_they_survive_save_load_rerun_and_batches(separating, tmp_path):
             assert a.dtype == b.dtype and a.tobytes() == b.tobytes(), k
 
 
+def test_per_pair_totals_repr_and_xarray_summarise_the_arrays(separating):
+    iv = separating.open_intervals
+    totals = iv.per_pair()
+    # each pair's total is the sum of its intervals' durations, longest first; all pairs counted
+    for (p, w), seconds in totals.items():
+        mine = (iv.pinion_tooth == p) & (iv.wheel_tooth == w)
+        assert seconds == pytest.approx(iv.duration[mine].sum(), rel=1e-12, abs=0.0)
+    assert list(totals.values()) == sorted(totals.values(), reverse=True)
+    assert sum(mine.sum() for mine in [(iv.pinion_tooth == p) & (iv.wheel_tooth == w) for p, w in totals]) == len(iv)
+    text = repr(iv)
+    assert text.startswith(f"ContactIntervals({len(iv)} intervals on {len(totals)} tooth pairs") and len(text) < 200
+    assert f"{int(iv.back.sum())} on the back flanks" in text
+    ds = iv.to_xarray()
+    assert dict(ds.sizes) == {"interval": len(iv)} and np.array_equal(ds["wheel_tooth"].values, iv.wheel_tooth)
+    assert np.array_equal(ds["duration"].values, iv.duration) and ds["t_open"].attrs["units"] == "s"
+    assert ContactIntervals.empty().per_pair() == {} and "0 intervals on 0 tooth pairs" in repr(ContactIntervals.empty())
+
+
 def test_the_aggregate_path_has_none():
     # a broken tooth alone in the mesh: the aggregate path loses contact, per pair it has no state
     r = gearsim.simulate(gearsim.System.paper(), duration=0.01, faults=[gearsim.BrokenTooth(5)])

@@ -142,14 +142,24 @@ def test_solver_failure_raises_with_the_time_reached():
 
 
 def test_ctrl_c_interrupts_a_long_simulation():
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    # Ctrl-C every 0.3 s until the call returns: a KeyboardInterrupt that lands in a finalizer
+    # the garbage collector runs at that moment is swallowed by Python ("Exception ignored"),
+    # which a long test session can meet; the next one reaches the kernel's poll
+    stop = threading.Event()
+
+    def press():
+        while not stop.wait(0.3):
+            _thread.interrupt_main()
+
+    presser = threading.Thread(target=press, daemon=True)
     start = time.perf_counter()
-    timer.start()
+    presser.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             gearsim.simulate(PAPER, duration=60.0)  # ~10 s of work if not interrupted
     finally:
-        timer.cancel()
+        stop.set()
+        presser.join()
     assert time.perf_counter() - start < 2.0
 
 

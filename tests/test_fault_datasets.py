@@ -178,3 +178,6 @@ def test_drawn_errors_run_with_the_iso_minimum_backlash():
     assert json.loads(own.attrs["base_system"])["backlash"] == 30e-6
     ideal = gearsim.datasets.crack_severity(1, seed=0, iso_grade=None, **kw)   # ideal teeth: no clearance needed
     assert json.loads(ideal.attrs["base_system"])["backlash"] == 0.0
+    # the half gap the runs had is also an attribute of its own
+    assert [d.attrs["backlash"] for d in (drawn, own, ideal)] == [json.loads(d.attrs["base_system"])["backlash"]
+                                                                  for d in (drawn, own, ideal)]

@@ -257,6 +257,17 @@ def test_a_gear_in_mm_warns_for_each_length():
     assert text[2] == "bore_radius = 15.0 m is above 2 m: is it in mm? pass 0.015"
 
 
+def test_a_unit_slip_is_the_only_warning():
+    # the module in mm beside a bore in m puts the fillet fit out of range; the fit's advice
+    # (a bore radius of metres) would follow the slip, so only the slip is reported
+    ws = record(lambda: gearsim.Gear(21, module=2.5, face_width=25e-3, bore_radius=10e-3))
+    assert [str(w.message) for w in ws] == [
+        "module = 2.5 m is above 0.1 m (no machined gear is that coarse): is it in mm? pass 0.0025"]
+    # with plausible sizes the extrapolated fit still warns
+    ws = record(lambda: gearsim.Gear(21, module=2.5e-3, face_width=25e-3, bore_radius=21e-3))
+    assert any("fillet-foundation fit" in str(w.message) for w in ws), [str(w.message) for w in ws]
+
+
 @pytest.mark.parametrize("kw, match", [
     (dict(module=5e-5, face_width=1e-3, bore_radius=2e-4), r"module = 5e-05 m is below 0\.0001 m"),
     (dict(module=2e-3, face_width=0.2, bore_radius=0.01), r"face_width = 0\.2 m is 100 modules wide \(more than 50\)"),

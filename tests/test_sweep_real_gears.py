@@ -313,5 +313,19 @@ def test_a_mixed_fault_grid_runs_and_leaves_the_healthy_cases_tooth_empty():
                        features=F, progress=False)
     assert ds.fault.values.tolist() == ["none", "broken_tooth"]
     assert math.isnan(ds.fault_tooth.values[0]) and ds.fault_tooth.values[1] == 2
+    assert ds.faulty.values.tolist() == [False, True] and ds.cracked.values.tolist() == [False, False]
     assert float(ds["kurtosis"][1]) == features_of(BASE, faults=[gearsim.BrokenTooth(tooth=2)])["kurtosis"]
     assert float(ds["kurtosis"][0]) == features_of(BASE)["kurtosis"]
+
+
+def test_a_warning_of_the_cases_comes_once_naming_them():
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        gearsim.sweep(BASE, {"fault": ["none", "broken_tooth"], "fault_tooth": [1, 4], "duration": 0.03},
+                      features=F, progress=False)
+    notes = [str(w.message) for w in caught if "leaves the mesh with no tooth pair" in str(w.message)]
+    # one note per tooth (its text names the tooth), each naming its case of the three
+    assert len(notes) == 2 and notes[0].startswith("pinion tooth 1 (BrokenTooth)"), notes
+    assert notes[0].endswith("[case 1 of the sweep]") and notes[1].endswith("[case 2 of the sweep]"), notes

@@ -308,6 +308,12 @@ def test_results_convert_and_plot():
     assert np.array_equal(ds["te"].values, te.te)
     ax = te.plot(x="mesh_periods")
     assert ax.lines[0].get_xdata()[-1] == pytest.approx(25 - 1 / 30)
+    # a second curve on the same axes: each labelled with its torque and p-p, the span kept
+    other = gearsim.static_transmission_error(PAPER, 5.0, points_per_mesh=30)
+    other.plot(ax, x="mesh_periods")
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+        f"20 N m: {te.peak_to_peak * 1e6:.3g} um p-p", f"5 N m: {other.peak_to_peak * 1e6:.3g} um p-p"]
+    assert ax.get_xlim() == (0.0, pytest.approx(25 - 1 / 30))
     h = gearsim.harris_map(PAPER, [5.0, 20.0], [None, gearsim.ToothModification.short(PAPER, 3 * UM)], points_per_mesh=30)
     hx = h.to_xarray()
     assert dict(hx.sizes) == {"modification": 2, "torque": 2} and list(hx["modification"].values) == h.labels
@@ -332,7 +338,8 @@ def test_results_convert_and_plot():
     (lambda: gearsim.static_transmission_error(PAPER.pinion, 20.0), ParameterTypeError, "pair must be a gearsim.GearPair"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, faults=[object()]), ParameterTypeError, r"^faults\[0\] must be a"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, faults="spall"), ParameterTypeError, "faults must be a list"),
-    (lambda: gearsim.static_transmission_error(PAPER, 20.0, revolution="yes"), ParameterError, r"^revolution = 'yes' is not"),
+    (lambda: gearsim.static_transmission_error(PAPER, 20.0, revolution="yes"), ParameterError,
+     r"^revolution = 'yes' is out of range: one of None, False, True, 'hunting'$"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, revolution=1), ParameterTypeError,
      r"^revolution must be None, a bool or 'hunting', got int 1$"),
     (lambda: gearsim.static_transmission_error(PAPER, 20.0, root_model="fillet"), ParameterError, r"^root_model = 'fillet'"),

@@ -385,7 +385,7 @@ def static_transmission_error(
     wheel: _GearLike,
     torque: float,
     points_per_mesh: int,
-    periods: int,
+    revolution: bool | str | None,
     root_model: str,
     crack: _CrackLike | None = None,
     faults: Sequence[_FaultLike] = ...,
@@ -396,11 +396,11 @@ def transmission_error_map(
     torques: Sequence[float],
     modifications: Sequence[_ModificationLike | None],
     points_per_mesh: int,
-    periods: int,
+    revolution: bool | str | None,
     root_model: str,
     crack: _CrackLike | None = None,
     faults: Sequence[_FaultLike] = ...,
-) -> dict[str, npt.NDArray[np.float64]]: ...  # peak_to_peak, mean: (modifications, torques)
+) -> dict[str, Any]: ...  # peak_to_peak, mean: (modifications, torques) arrays; warnings: list[str]
 def check_design_torque(torque: float) -> None: ...
 def relief_design_bounds(
     pinion: _GearLike, wheel: _GearLike, max_length: float | None, max_relief: float | None

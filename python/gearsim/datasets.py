@@ -120,10 +120,11 @@ def _draw_conditions(rng: np.random.Generator, n: int, ranges: dict[str, tuple[f
     return cases
 
 
-def _finish(ds: Any, output: str) -> Any:
-    """``output`` as an attribute of the whole data set rather than a coordinate of each case."""
+def _finish(ds: Any, output: str, base: System) -> Any:
+    """``output`` as an attribute of the whole data set rather than a coordinate of each case,
+    and the half backlash every run had (m, the base system's or the ISO minimum's)."""
     ds = ds.drop_vars("output", errors="ignore")
-    ds.attrs["output"] = output
+    ds.attrs.update(output=output, backlash=base.backlash)
     return ds
 
 
@@ -178,7 +179,8 @@ def crack_severity(
         ``base_system.motor_torque`` (10-30 N m for the paper's 20 N m), so that a heavily
         loaded base system keeps its load.
     pinion_rpm, friction : (low, high) or float
-        Ranges of the pinion speed (rev/min) and friction coefficient; one number fixes the condition.
+        Ranges of the pinion speed (rev/min, default 1500-3000 whatever ``base_system``'s
+        speed) and friction coefficient; one number fixes the condition.
     noise_level : (low, high) or float
         Range of the noise RMS over the RMS of the filtered signal.
     transfer_frequency, transfer_damping : (low, high) or float
@@ -229,7 +231,8 @@ def crack_severity(
         - one variable per feature (see :class:`gearsim.Features`), ``solver``,
           ``contact_lost``, ``back_contact``;
         - attributes: ``depths`` (m), ``seed``, ``iso_grade`` (the (low, high) classes,
-          absent when None), ``output``, ``features``, ``base_system`` (JSON).
+          absent when None), ``output``, ``backlash`` (the half gap every run had, m),
+          ``features``, ``base_system`` (JSON).
 
     Examples
     --------
@@ -261,7 +264,7 @@ def crack_severity(
                              [{"crack_depth": depth_list[k]} for k in severity])
     ds = sweep(base, cases, features=features, keep_signals=keep_signals, client=client, map=map, store=store,
                batch_size=batch_size, progress=progress)
-    ds = _finish(ds, output)
+    ds = _finish(ds, output, base)
     ds = ds.assign_coords(severity=("case", severity[ds.case.values].astype(np.int64)))
     ds.attrs.update(depths=list(depth_list), seed=int(seed))
     if grades is not None:
@@ -360,8 +363,8 @@ def fault_kinds(
     motor_torque : (low, high), float or None
         Range of the motor torque (N m); default 0.5 to 1.5 times ``base_system.motor_torque``.
     pinion_rpm, friction : (low, high) or float
-        Ranges of the pinion speed (rev/min) and friction coefficient; one number fixes the
-        condition.
+        Ranges of the pinion speed (rev/min, default 1500-3000 whatever ``base_system``'s
+        speed) and friction coefficient; one number fixes the condition.
     noise_level : (low, high) or float
         Range of the noise RMS over the RMS of the filtered signal.
     transfer_frequency, transfer_damping : (low, high) or float
@@ -402,8 +405,8 @@ def fault_kinds(
         - drawn conditions, ``signal``, features, ``solver``, ``contact_lost``,
           ``back_contact``: as in :func:`crack_severity`;
         - attributes: ``kinds``, ``fault_sizes`` (each size's (low, high) in m for this pair,
-          JSON), ``seed``, ``iso_grade`` (absent when None), ``output``, ``features``,
-          ``base_system`` (JSON).
+          JSON), ``seed``, ``iso_grade`` (absent when None), ``output``, ``backlash`` (the
+          half gap every run had, m), ``features``, ``base_system`` (JSON).
 
     Raises
     ------
@@ -460,7 +463,7 @@ def fault_kinds(
         warnings.filterwarnings("ignore", message=r".*\((BrokenTooth|ChippedTooth)\) leaves the mesh", category=ValidityWarning)
         ds = sweep(base, cases, features=features, keep_signals=keep_signals, client=client, map=map, store=store,
                    batch_size=batch_size, progress=progress)
-    ds = _finish(ds, output)
+    ds = _finish(ds, output, base)
     done = label[ds.case.values]
     kind_of = np.array(classes, dtype=str)[done]
     tooth = np.where(kind_of == "healthy", -1, teeth[ds.case.values]).astype(np.int64)

@@ -162,6 +162,8 @@ def plot_transmission_error(
 ) -> matplotlib.axes.Axes:
     """Loaded static transmission error (um) against pinion angle, or mesh periods with
     ``x="mesh_periods"``; unloaded positions (no pair in contact, TE NaN) are left as gaps.
+    Each curve is labelled (``label``, default its torque and peak-to-peak) in a legend, so
+    curves drawn on one ``ax`` tell themselves apart.
 
     Examples
     --------
@@ -169,8 +171,8 @@ def plot_transmission_error(
     >>> matplotlib.use("Agg")
     >>> import gearsim
     >>> ax = gearsim.static_transmission_error(gearsim.GearPair.paper(), 20.0, points_per_mesh=20).plot()
-    >>> ax.get_ylabel()
-    'transmission error (um)'
+    >>> ax.get_ylabel(), ax.get_legend().get_texts()[0].get_text()
+    ('transmission error (um)', '20 N m: 1.45 um p-p')
     """
     ax = _axes(ax)
     if x == "mesh_periods":
@@ -181,10 +183,16 @@ def plot_transmission_error(
         ax.set_xlabel("pinion angle (rad)")
     else:
         raise ParameterError(f"x = {x!r} is not one of 'angle', 'mesh_periods'")
+    if label is None:
+        label = f"{te.torque:g} N m: {te.peak_to_peak * 1e6:.3g} um p-p"
     ax.plot(xs, np.where(te.unloaded, np.nan, te.te) * 1e6, label=label, **{"lw": 1.4, **line_kwargs})
     ax.set_ylabel("transmission error (um)")
-    ax.set_xlim(xs[0], xs[-1])
+    lo, hi = xs[0], xs[-1]
+    if len(ax.lines) > 1:  # curves drawn before on this ax keep their span
+        lo, hi = min(lo, ax.get_xlim()[0]), max(hi, ax.get_xlim()[1])
+    ax.set_xlim(lo, hi)
     ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
     return ax
 
 

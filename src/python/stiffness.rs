@@ -29,6 +29,23 @@ fn build(pinion: &PyGear, wheel: &PyGear, root: &str, crack: Option<&PyCrack>, f
     PairModel::new(pinion.spec(), wheel.spec(), root_model(root)?, crack)?.with_faults(&faults)
 }
 
+/// A transmission error record's span as Python gives it (types checked there): None,
+/// False, True or a name.
+#[derive(FromPyObject)]
+pub enum PyRevolution {
+    Flag(bool),
+    Name(String),
+}
+
+fn revolution_of(r: &Option<PyRevolution>) -> Result<Revolution, GearError> {
+    match r {
+        None => Ok(Revolution::Auto),
+        Some(PyRevolution::Flag(false)) => Ok(Revolution::Mesh),
+        Some(PyRevolution::Flag(true)) => Ok(Revolution::Pinion),
+        Some(PyRevolution::Name(n)) => Revolution::from_name(n),
+    }
+}
+
 fn gear_dict<'py>(py: Python<'py>, g: &GearGeometry) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("pitch_radius", g.pitch_radius)?;
@@ -178,7 +195,10 @@ pub fn check_gear(py: Python<'_>, gear: PyGear) -> PyResult<Vec<String>> {
         let spec = gear.checked_spec()?;
         let mut warnings = spec.implausible();
         let g = GearGeometry::new(spec)?;
-        warnings.extend(fillet::fit_warning(&g));
+        // after a unit slip the fit's bore advice would scale the slip: the slip is the news
+        if warnings.is_empty() {
+            warnings.extend(fillet::fit_warning(&g));
+        }
         let surface = gear.surface()?;
         warnings.extend(surface.modification.implausible(spec.module));
         if let Some(t) = &surface.errors {
@@ -369,13 +389,15 @@ pub fn tooth_error_table<'py>(
 
 // ---- Loaded static transmission error (docs/real_gears.md §7) -------------------------------
 use crate::stiffness::separation::Modification;
+use crate::stiffness::span::{self, Revolution};
 use crate::stiffness::transmission;
 
 /// LSTE of the pair under a pinion torque (N m): `points_per_mesh` positions per mesh period
-/// over `periods` mesh periods from pinion angle 0 (with faults, at least their period);
-/// arrays per position, and per position and pair slot (points, slots), and the warnings.
+/// over the span `revolution` gives (`span::record_periods`; with faults, at least their
+/// period) from pinion angle 0; arrays per position, and per position and pair slot (points,
+/// slots), and the warnings.
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, torque, points_per_mesh, periods, root_model, crack=None, faults=Vec::new()))]
+#[pyo3(signature = (pinion, wheel, torque, points_per_mesh, revolution, root_model, crack=None, faults=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn static_transmission_error<'py>(
     py: Python<'py>,
@@ -383,20 +405,23 @@ pub fn static_transmission_error<'py>(
     wheel: PyGear,
     torque: f64,
     points_per_mesh: i64,
-    periods: i64,
+    revolution: Option<PyRevolution>,
     root_model: &str,
     crack: Option<PyCrack>,
     faults: Vec<PyFault>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let te = py
+    let (te, span_warning) = py
         .detach(|| {
             let model = build(&pinion, &wheel, root_model, crack.as_ref(), &faults)?;
-            transmission::static_transmission_error(&model, pinion.surface()?, wheel.surface()?, torque, points_per_mesh, periods)
+            let (p, w) = (pinion.surface()?, wheel.surface()?);
+            let (periods, warning) = span::record_periods(&model, &p, &w, revolution_of(&revolution)?);
+            let te = transmission::static_transmission_error(&model, p, w, torque, points_per_mesh, periods as i64)?;
+            Ok::<_, GearError>((te, warning))
         })
         .map_err(|e| to_py(py, e))?;
     let shape = (te.angle.len(), te.slots);
     let d = PyDict::new(py);
-    d.set_item("warnings", te.unloaded_warning().into_iter().collect::<Vec<String>>())?;
+    d.set_item("warnings", span_warning.into_iter().chain(te.unloaded_warning()).collect::<Vec<String>>())?;
     d.set_item("angle", te.angle.into_pyarray(py))?;
     d.set_item("te", te.te.into_pyarray(py))?;
     d.set_item("load_share", rows(shape, te.load_share)?.into_pyarray(py))?;
@@ -408,10 +433,11 @@ pub fn static_transmission_error<'py>(
     Ok(d)
 }
 
-/// Peak-to-peak and mean LSTE (m) as (modifications, torques) arrays, each modification (None:
+/// Peak-to-peak and mean LSTE (m) as (modifications, torques) arrays over the span
+/// `revolution` gives, and the span's warning; each modification (None:
 /// unmodified) applied to both gears in place of their own, their deviations kept.
 #[pyfunction]
-#[pyo3(signature = (pinion, wheel, torques, modifications, points_per_mesh, periods, root_model, crack=None, faults=Vec::new()))]
+#[pyo3(signature = (pinion, wheel, torques, modifications, points_per_mesh, revolution, root_model, crack=None, faults=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn transmission_error_map<'py>(
     py: Python<'py>,
@@ -420,7 +446,7 @@ pub fn transmission_error_map<'py>(
     torques: Vec<f64>,
     modifications: Vec<Option<PyModification>>,
     points_per_mesh: i64,
-    periods: i64,
+    revolution: Option<PyRevolution>,
     root_model: &str,
     crack: Option<PyCrack>,
     faults: Vec<PyFault>,
@@ -430,17 +456,20 @@ pub fn transmission_error_map<'py>(
         .map(|m| m.as_ref().map_or(Ok(Modification::NONE), PyModification::spec))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| to_py(py, e))?;
-    let (ptp, mean) = py
+    let (ptp, mean, span_warning) = py
         .detach(|| {
             let model = build(&pinion, &wheel, root_model, crack.as_ref(), &faults)?;
             let (p, w) = (pinion.surface()?, wheel.surface()?);
-            transmission::statistics_map(&model, &p, &w, &mods, &torques, points_per_mesh, periods)
+            let (periods, warning) = span::record_periods(&model, &p, &w, revolution_of(&revolution)?);
+            let (ptp, mean) = transmission::statistics_map(&model, &p, &w, &mods, &torques, points_per_mesh, periods as i64)?;
+            Ok::<_, GearError>((ptp, mean, warning))
         })
         .map_err(|e| to_py(py, e))?;
     let shape = (mods.len(), torques.len());
     let d = PyDict::new(py);
     d.set_item("peak_to_peak", rows(shape, ptp)?.into_pyarray(py))?;
     d.set_item("mean", rows(shape, mean)?.into_pyarray(py))?;
+    d.set_item("warnings", span_warning.into_iter().collect::<Vec<String>>())?;
     Ok(d)
 }
 

@@ -276,6 +276,11 @@ impl FaultSet {
         out
     }
 
+    /// Each fault's gear, model name and tooth, as given.
+    pub fn teeth(&self) -> impl Iterator<Item = (CrackedGear, &'static str, usize)> + '_ {
+        self.faults.iter().map(|f| (f.gear, f.kind.name(), f.tooth))
+    }
+
     /// Whether any fault has a pit (its pairs then need the per-pair contact).
     pub fn has_pits(&self) -> bool {
         self.faults.iter().any(|f| f.pit.is_some())

@@ -104,6 +104,11 @@ impl PairModel {
         Ok(self)
     }
 
+    /// The cracked tooth, if any: its gear and tooth index.
+    pub fn crack_tooth(&self) -> Option<(CrackedGear, usize)> {
+        self.cracked.as_ref().map(|c| (c.gear, c.tooth as usize))
+    }
+
     /// The resolved faults, if any.
     pub fn faults(&self) -> Option<&FaultSet> {
         self.faults.as_ref()

@@ -10,5 +10,6 @@ pub mod mesh;
 pub mod quadrature;
 pub mod separation;
 pub mod random;
+pub mod span;
 pub mod transmission;
 pub mod tooth;

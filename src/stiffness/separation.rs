@@ -7,7 +7,7 @@
 //! along the two flanks the contact is (tip and root relief, profile deviations).
 
 use super::geometry::PairGeometry;
-use crate::trig::{sin_cos, sin_cos4};
+use crate::trig::sin_cos4;
 use crate::error::{GearError, Result, real};
 use crate::options::options;
 
@@ -188,17 +188,6 @@ impl ToothTable {
         }
         out
     }
-
-    /// Profile deviation (+ = plus material, m) of tooth k at normalised roll position s_hat
-    /// (0 at the start of active profile, 1 at the tip) and its derivative in s_hat.
-    #[inline]
-    fn profile(&self, k: usize, s_hat: f64, pivot: f64) -> (f64, f64) {
-        let slope = self.profile_slope[k];
-        let form = 0.5 * self.profile_form[k];
-        let w = std::f64::consts::TAU * self.form_cycles;
-        let (sin, cos) = (w * s_hat + self.form_phase[k]).sin_cos();
-        (slope * (s_hat - pivot) + form * sin, slope + form * w * cos)
-    }
 }
 
 /// The per-tooth constants of one strip's profile deviations (`Separation::strip_profile`):
@@ -287,21 +276,10 @@ impl Separation {
     }
 
     /// Runout of both gears at nominal pinion angle `theta` (rad) with ratio rho = Z1/Z2:
-    /// the separation common to every pair (m) and its derivative in theta (m/rad).
-    #[inline]
+    /// the separation common to every pair (m) and its derivative in theta (m/rad), as
+    /// `sinusoids` gives it.
     pub fn runout(&self, theta: f64, rho: f64) -> (f64, f64) {
-        let mut e = 0.0;
-        let mut de = 0.0;
-        for (table, angle, rate) in [(&self.pinion.errors, theta, 1.0), (&self.wheel.errors, rho * theta, rho)] {
-            if let Some(t) = table {
-                if t.runout != 0.0 {
-                    let (s, c) = sin_cos(angle + t.runout_phase);
-                    e += t.runout * s;
-                    de += t.runout * c * rate;
-                }
-            }
-        }
-        (e, de)
+        self.sinusoids(self.s_a, theta, rho).1
     }
 
     /// Which reliefs a contact at s (m from N1) lies in: bit 0 pinion tip, 1 pinion root, 2
@@ -365,28 +343,12 @@ impl Separation {
     }
 
     /// Flank part of the drive-side separation (m) and its derivative in s, for pinion tooth
-    /// `tp` and wheel tooth `tw` in contact at s (clamped to the path of contact).
+    /// `tp` and wheel tooth `tw` in contact at s (clamped to the path of contact): `flank_at`
+    /// for one strip, the computation the dynamics run.
     pub fn flank(&self, tp: usize, tw: usize, s: f64) -> (f64, f64) {
         let s = s.clamp(self.s_a, self.s_d);
-        self.flank_in(tp, tw, s, self.relief_mask(s))
-    }
-
-    /// `flank` with the reliefs of `mask` (`relief_mask`, locked by the caller).
-    #[inline]
-    pub fn flank_in(&self, tp: usize, tw: usize, s: f64, mask: u8) -> (f64, f64) {
-        let (mut e, mut de) = self.relief_in(s, mask);
-        let inv = 1.0 / self.path;
-        if let Some(t) = &self.pinion.errors {
-            let (d, dd) = t.profile(tp, (s - self.s_a) * inv, self.pivot_pinion);
-            e -= d;
-            de -= dd * inv;
-        }
-        if let Some(t) = &self.wheel.errors {
-            let (d, dd) = t.profile(tw, (self.s_d - s) * inv, self.pivot_wheel);
-            e -= d;
-            de += dd * inv;
-        }
-        (e, de)
+        let (phases, _) = self.sinusoids(s, 0.0, 1.0);
+        self.flank_at(&self.strip_profile(tp, tw, 0, 0.0), s, &phases, self.relief_in(s, self.relief_mask(s)))
     }
 
     /// The profile deviations of the strip of pair slot `slot` (its contact `slot` base
@@ -436,10 +398,11 @@ impl Separation {
         ([sin[0], cos[0], sin[1], cos[1]], runout)
     }
 
-    /// `flank_in` with the reliefs `(q, dq)` (`relief_in`) already evaluated and the form
-    /// sinusoids turned from slot 0's phases (`sinusoids`) by the strip's fixed angle
-    /// (`strip_profile`): sin(a + c) = sin a cos c + cos a sin c, so one sin_cos per gear
-    /// serves every strip. Equal to `flank_in` to round-off.
+    /// The flank part of the separation of one strip, for the reliefs `(q, dq)` (`relief_in`)
+    /// already evaluated: the profile deviations of both teeth, f_H (s_hat - s_hat_P) +
+    /// (f_f / 2) sin(2 pi cycles s_hat + phase_k), with the form sinusoids turned from slot
+    /// 0's phases (`sinusoids`) by the strip's fixed angle (`strip_profile`):
+    /// sin(a + c) = sin a cos c + cos a sin c, so one sin_cos per gear serves every strip.
     #[inline]
     pub fn flank_at(&self, strip: &StripProfile, s: f64, phases: &[f64; 4], relief: (f64, f64)) -> (f64, f64) {
         let (mut e, mut de) = relief;

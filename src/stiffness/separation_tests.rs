@@ -56,6 +56,26 @@ fn derivative_matches_a_central_difference() {
     }
 }
 
+/// The flank separation written out from docs/real_gears.md §3: the reliefs minus each
+/// tooth's profile deviation f_H (s_hat - s_hat_P) + (f_f / 2) sin(2 pi cycles s_hat + phase_k),
+/// s_hat running from the start of active profile to the tip of that tooth, one sin_cos each.
+fn direct(sep: &Separation, tp: usize, tw: usize, s: f64, mask: u8) -> (f64, f64) {
+    let (mut e, mut de) = sep.relief_in(s, mask);
+    let inv = 1.0 / sep.path;
+    for (table, k, s_hat, pivot, sign) in [
+        (&sep.pinion.errors, tp, (s - sep.s_a) * inv, sep.pivot_pinion, 1.0),
+        (&sep.wheel.errors, tw, (sep.s_d - s) * inv, sep.pivot_wheel, -1.0),
+    ] {
+        if let Some(t) = table {
+            let w = std::f64::consts::TAU * t.form_cycles;
+            let (sin, cos) = (w * s_hat + t.form_phase[k]).sin_cos();
+            e -= t.profile_slope[k] * (s_hat - pivot) + 0.5 * t.profile_form[k] * sin;
+            de -= sign * (t.profile_slope[k] + 0.5 * t.profile_form[k] * w * cos) * inv;
+        }
+    }
+    (e, de)
+}
+
 #[test]
 fn turned_form_phases_give_the_flank_to_round_off() {
     let g = paper();
@@ -86,7 +106,7 @@ fn turned_form_phases_give_the_flank_to_round_off() {
             let (tp, tw) = (7 + slot, 11 + 2 * slot);
             let mask = sep.relief_mask(s);
             let (e, de) = sep.flank_at(&sep.strip_profile(tp, tw, slot, pb), s, &phases, sep.relief_in(s, mask));
-            let (e_ref, de_ref) = sep.flank_in(tp, tw, s, mask);
+            let (e_ref, de_ref) = direct(&sep, tp, tw, s, mask);
             // both sum the same terms of a few um; the turned sinusoid differs by the
             // rounding of two products and an angle of a few rad: a few ulps of 1e-5 m
             worst = worst.max((e - e_ref).abs() / 1e-5).max((de - de_ref).abs() / de_ref.abs().max(1e-3));

@@ -45,11 +45,22 @@ class ContactIntervals:
         Back-flank contact rather than open.
     still_open : ndarray of bool
         The interval was under way when the record ended.
+    duration : ndarray of float
+        ``t_close - t_open`` (s).
+
+    Methods
+    -------
+    per_pair()
+        Total time (s) each tooth pair stood open or on its back flank, longest first.
+    clipped(start, stop)
+        The intervals within a span of time.
+    to_dict(), to_xarray()
+        The arrays by name; an ``xarray.Dataset`` along ``interval``.
 
     Examples
     --------
     >>> import dataclasses, gearsim
-    >>> s = gearsim.System.paper()
+    >>> s = gearsim.System.paper(backlash=49e-6)  # ISO/TR 10064-2's minimum half gap
     >>> errors = gearsim.ToothErrors.iso1328(6, seed=0)
     >>> pair = gearsim.GearPair(dataclasses.replace(s.pair.pinion, errors=errors),
     ...                         dataclasses.replace(s.pair.wheel, errors=errors))
@@ -57,6 +68,9 @@ class ContactIntervals:
     >>> iv = r.open_intervals
     >>> len(iv) > 0, bool((iv.t_open < iv.t_close).all()), bool(iv.duration.sum() > 0)
     (True, True, True)
+    >>> (pinion_tooth, wheel_tooth), seconds = next(iter(iv.per_pair().items()))  # the longest open
+    >>> bool(seconds > 0)
+    True
     """
 
     t_open: np.ndarray
@@ -81,6 +95,21 @@ class ContactIntervals:
     def __len__(self) -> int:
         return len(self.t_open)
 
+    def __repr__(self) -> str:
+        pairs = len(set(zip(self.pinion_tooth.tolist(), self.wheel_tooth.tolist())))
+        return (f"ContactIntervals({len(self)} intervals on {pairs} tooth pairs, {self.duration.sum():.4g} s in all; "
+                f"{int(self.back.sum())} on the back flanks, {int(self.pit.sum())} on pit strips, "
+                f"{int(self.still_open.sum())} still open at the end)")
+
+    def per_pair(self) -> dict[tuple[int, int], float]:
+        """Total time (s) each tooth pair (pinion tooth, wheel tooth) stood open or on its
+        back flank within the record, summed over its intervals and strips, longest first
+        (ties in tooth order)."""
+        total: dict[tuple[int, int], float] = {}
+        for p, w, d in zip(self.pinion_tooth.tolist(), self.wheel_tooth.tolist(), self.duration.tolist()):
+            total[(p, w)] = total.get((p, w), 0.0) + d
+        return dict(sorted(total.items(), key=lambda kv: (-kv[1], kv[0])))
+
     @property
     def duration(self) -> np.ndarray:
         """``t_close - t_open`` (s)."""
@@ -89,6 +118,20 @@ class ContactIntervals:
     def to_dict(self) -> dict[str, np.ndarray]:
         """The arrays by field name."""
         return {k: getattr(self, k) for k in FIELDS}
+
+    def to_xarray(self) -> Any:
+        """The intervals as an ``xarray.Dataset`` along ``interval`` (times in s; a
+        ``to_dataframe()`` of it gives a table)."""
+        try:
+            import xarray as xr
+        except ImportError:
+            raise ImportError('to_xarray needs xarray: pip install xarray (or "gearsim[dask]")') from None
+        data = {k: ("interval", getattr(self, k)) for k in FIELDS}
+        data["duration"] = ("interval", self.duration)
+        ds = xr.Dataset(data)
+        for k in ("t_open", "t_close", "duration"):
+            ds[k].attrs["units"] = "s"
+        return ds
 
     def clipped(self, start: float, stop: float) -> ContactIntervals:
         """The parts of the intervals within [start, stop] (s): those ending before

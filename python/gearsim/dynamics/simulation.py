@@ -146,6 +146,14 @@ def simulate(
         :class:`~gearsim.errors.ValidityWarning`: the nominal mesh force
         (T_m + rho^2 (J_g + J_l) dOmega/dt) / R_bp then reverses while the speed falls and
         more than doubles while it rises (docs/dynamics.md §16).
+    faults : sequence of Crack, Spall, ChippedTooth or BrokenTooth, default ()
+        Faults on single teeth of either gear (docs/faults.md), combined with ``crack``
+        (several faults on different teeth combine). A crack or a chip changes the mesh
+        stiffness; a spall gives its pair a pit strip of its own and runs the per-pair
+        contact; a broken tooth leaves the mesh without a carrying pair wherever that tooth
+        alone should carry, and the run goes through the free flight and the impact that
+        ends it (warned about: the impact is an upper bound). Each is checked on its gear
+        (a tooth that exists, a size on the flank) before the run.
 
     Returns
     -------

@@ -14,7 +14,6 @@ from ..errors import ParameterTypeError
 from .geometry import GearPair
 from .mesh import pair_stiffness
 from .modification import ReliefShape, ToothModification
-from .transmission_error import _span
 
 __all__ = ["design_tip_relief"]
 
@@ -152,7 +151,6 @@ def design_tip_relief(
     length, amount = _bounds(pair, max_length, max_relief)
     if not isinstance(progress, bool):
         raise ParameterTypeError(f"progress must be a bool, got {type(progress).__name__} {progress!r}")
-    periods = _span(pair, None)
     path = pair.contact_end - pair.contact_start
     k_min = float(pair_stiffness(pair, np.linspace(pair.contact_start, pair.contact_end, 201)).total.min())
     c_max = 3.0 * t / pair.pinion.base_radius / k_min
@@ -160,7 +158,8 @@ def design_tip_relief(
         c_max = min(c_max, amount)
 
     def peak_to_peak(mods: list[ToothModification]) -> np.ndarray:
-        out = _core.transmission_error_map(pair.pinion, pair.wheel, [t], mods, n, periods, "block")["peak_to_peak"][:, 0]
+        # revolution None: the span after which the pair's deviations repeat
+        out = _core.transmission_error_map(pair.pinion, pair.wheel, [t], mods, n, None, "block")["peak_to_peak"][:, 0]
         bar.update(len(mods))
         return out
 

@@ -51,51 +51,13 @@ def _xarray() -> Any:
     return xarray
 
 
-def _periods(pair: GearPair, revolution: object) -> int:
-    """Mesh periods of a record: 1, a pinion revolution (Z1), or the hunting period lcm(Z1, Z2)."""
-    if revolution is False or revolution is True:
-        return pair.pinion.teeth if revolution else 1
-    if isinstance(revolution, str):
-        if revolution == "hunting":
-            return math.lcm(pair.pinion.teeth, pair.wheel.teeth)
-        raise ParameterError(f"revolution = {revolution!r} is not one of None, False, True, 'hunting'")
+def _revolution(revolution: object) -> Span:
+    """``revolution`` with its type checked; the kernel checks the name and sets the span
+    (None: the period after which every deviating or faulty tooth has met the mesh in every
+    pairing that matters, docs/real_gears.md §7.1; an explicit span shorter than that warns)."""
+    if revolution is None or isinstance(revolution, (bool, str)):
+        return revolution  # type: ignore[return-value]
     raise ParameterTypeError(f"revolution must be None, a bool or 'hunting', got {type(revolution).__name__} {revolution!r}")
-
-
-def _repeat(pair: GearPair, pinion: bool, wheel: bool) -> int:
-    """Mesh periods after which a pair whose pinion teeth (wheel teeth) differ repeats: Z1,
-    Z2, or lcm(Z1, Z2) when both do."""
-    return math.lcm(pair.pinion.teeth if pinion else 1, pair.wheel.teeth if wheel else 1)
-
-
-def _span(pair: GearPair, revolution: object, crack: Crack | None = None, faults: tuple[Fault, ...] = ()) -> int:
-    """The mesh periods to ask the kernel for.
-
-    None (automatic): the period after which the inputs repeat, so that every faulty or
-    deviating tooth meets the mesh in every pairing that matters (docs/real_gears.md §7.1).
-    An explicit ``revolution`` whose record does not cover that period warns.
-    """
-    differs: dict[str, list[str]] = {"pinion": [], "wheel": []}
-    for gear in ("pinion", "wheel"):
-        if getattr(pair, gear).errors is not None:
-            differs[gear].append(f"the {gear}'s tooth errors")
-    for f in ((crack,) if crack is not None else ()) + faults:
-        differs[f.gear].append(f"the {type(f).__name__} on {f.gear} tooth {f.tooth}")
-    need = _repeat(pair, bool(differs["pinion"]), bool(differs["wheel"]))
-    if revolution is None:
-        return need
-    periods = _periods(pair, revolution)
-    # the kernel stretches a record with spalls, chips or broken teeth to their period (not
-    # one with only a crack or tooth errors), so the record it returns is this long
-    got = math.lcm(periods, _repeat(pair, *(any(f.gear == g for f in faults) for g in ("pinion", "wheel"))))
-    if got % need:
-        z1, z2 = pair.pinion.teeth, pair.wheel.teeth
-        name = {z1: "a pinion revolution", z2: "a wheel revolution"}.get(need, "the hunting period lcm(Z1, Z2)")
-        v.warn_validity([(f"revolution = {revolution!r} covers {got} mesh period{'s' * (got > 1)}, but with "
-                          f"{' and '.join(differs['pinion'] + differs['wheel'])} the mesh repeats only after {need} "
-                          f"({name}): the result may miss a faulty or deviating tooth; leave revolution = None "
-                          f"(the default) for the {need} mesh periods")])
-    return periods
 
 
 def _modification(name: str, m: object) -> ToothModification | None:
@@ -349,9 +311,9 @@ def static_transmission_error(
     crack, others = _check_common(pair, crack, root_model, faults)
     t = v.number("torque", torque)
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = _span(pair, revolution, crack, others)
+    span = _revolution(revolution)
     v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "torque", t))
-    out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, periods, root_model, crack, list(others))
+    out = _core.static_transmission_error(pair.pinion, pair.wheel, t, n, span, root_model, crack, list(others))
     v.warn_validity(out.pop("warnings"))
     return TransmissionError(torque=t, pair=pair, points_per_mesh=n, revolution=revolution, crack=crack,
                              root_model=root_model, faults=others, **out)
@@ -502,10 +464,11 @@ def harris_map(
                                  f"got {type(modifications).__name__}")
     mods = tuple(_modification(f"modifications[{i}]", m) for i, m in enumerate(modifications))
     n = v.count("points_per_mesh", points_per_mesh)
-    periods = _span(pair, revolution, crack, others)
+    span = _revolution(revolution)
     if t.size and np.all(np.isfinite(t)):
         v.warn_validity(_core.check_torque(pair.pinion, pair.wheel, "max(torques)", float(t.max())))
-    out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, periods, root_model,
+    out = _core.transmission_error_map(pair.pinion, pair.wheel, [float(x) for x in t], list(mods), n, span, root_model,
                                        crack, list(others))
+    v.warn_validity(out.pop("warnings"))
     return HarrisMap(torque=t, modifications=mods, pair=pair, points_per_mesh=n, revolution=revolution,
                      root_model=root_model, crack=crack, faults=others, **out)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -144,7 +145,8 @@ def sweep(
         ``band``, ``line_amplitude`` along ``line``, ``mesh_harmonic_amplitude`` along
         ``harmonic``), ``solver`` (the integrator that ran), ``contact_lost``, ``back_contact`` and, with
         ``keep_signals``, ``signal`` along ``time`` (s); every parameter set by a case (None as
-        NaN among numbers), its ``case_key`` and the label ``cracked`` as coordinates.
+        NaN among numbers), its ``case_key`` and the labels ``cracked`` (a crack) and
+        ``faulty`` (a crack or another fault) as coordinates.
 
     Raises
     ------
@@ -186,12 +188,18 @@ def sweep(
     if client is not None or map is not None:
         threads = 1 if threads is None else threads
     cases = []
+    noted: dict[tuple[type[Warning], str], list[int]] = {}  # each warning once, with the cases it is about
     for i, params in enumerate(_cases_of(grid_or_cases)):
         try:
-            cases.append(_resolve(base_system, i, params, features, bool(keep_signals)))
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                cases.append(_resolve(base_system, i, params, features, bool(keep_signals)))
         except (GearsimError, TypeError, ValueError) as e:
             shown = ", ".join(f"{k}={x!r}" for k, x in params.items())
             raise _with_case(e, i, f" ({shown})" if shown else "") from e
+        for w in caught:
+            noted.setdefault((w.category, str(w.message)), []).append(i)
+    _warn_cases(noted, len(cases))
     if keep_signals:
         shapes = {(c.value("duration"), c.value("fs"), c.value("transient")) for c in cases}
         if len(shapes) > 1:
@@ -254,6 +262,8 @@ def _assemble(xr: Any, cases: Sequence[_Case], records: Mapping[str, dict[str, A
         coords[name] = ("case", _column([c.value(name) for c in cases]))
     coords["case_key"] = ("case", np.array([c.key for c in cases], dtype=str))
     coords["cracked"] = ("case", np.array([c.value("crack_depth") > 0 for c in cases], dtype=bool))
+    coords["faulty"] = ("case", np.array([c.value("crack_depth") > 0 or c.value("fault") != "none" for c in cases],
+                                         dtype=bool))
     recs = [records[c.key] for c in cases]
     data: dict[str, Any] = {}
     axes = {"band_energy": "band", "line_amplitude": "line", "mesh_harmonic_amplitude": "harmonic"}
@@ -287,6 +297,16 @@ def _assemble(xr: Any, cases: Sequence[_Case], records: Mapping[str, dict[str, A
     if base is not None:
         attrs["base_system"] = json.dumps(base.to_dict())
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _warn_cases(noted: dict[tuple[type[Warning], str], list[int]], n: int) -> None:
+    """The warnings the cases raised when they were resolved, each once, its cases named at
+    the end (so filters on the message's start still match)."""
+    level = v._caller_stacklevel()
+    for (category, message), which in noted.items():
+        shown = ", ".join(map(str, which[:8])) + (f", ... ({len(which)} cases)" if len(which) > 8 else "")
+        where = "every case" if len(which) == n > 1 else f"case{'s' * (len(which) > 1)} {shown}"
+        warnings.warn(f"{message} [{where} of the sweep]", category, stacklevel=level)
 
 
 def _column(values: list[Any]) -> np.ndarray:
