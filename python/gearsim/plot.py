@@ -50,6 +50,22 @@ def _axes(ax: matplotlib.axes.Axes | None) -> matplotlib.axes.Axes:
     return ax
 
 
+#: The abscissas of the plots against pinion rotation.
+_ANGLE_AXES = ("angle", "mesh_periods")
+
+
+def _angle_axis(ax: matplotlib.axes.Axes, angle: np.ndarray, teeth: int, x: str) -> np.ndarray:
+    """The abscissa ``x`` of a plot against pinion rotation, labelled on ``ax``: the angle in
+    rad, or in mesh periods (angle * Z1 / 2 pi)."""
+    if x not in _ANGLE_AXES:
+        raise ParameterError(f"x = {x!r} is not one of {', '.join(map(repr, _ANGLE_AXES))}")
+    if x == "mesh_periods":
+        ax.set_xlabel("pinion rotation (mesh periods)")
+        return angle * teeth / (2 * np.pi)
+    ax.set_xlabel("pinion angle (rad)")
+    return angle
+
+
 def plot_mesh_stiffness(
     k: MeshStiffness,
     ax: matplotlib.axes.Axes | None = None,
@@ -73,14 +89,7 @@ def plot_mesh_stiffness(
         Legend label of the total.
     """
     ax = _axes(ax)
-    if x == "mesh_periods":
-        xs = k.angle * k.pair.pinion.teeth / (2 * np.pi)
-        ax.set_xlabel("pinion rotation (mesh periods)")
-    elif x == "angle":
-        xs = k.angle
-        ax.set_xlabel("pinion angle (rad)")
-    else:
-        raise ParameterError(f"x = {x!r} is not one of 'angle', 'mesh_periods'")
+    xs = _angle_axis(ax, k.angle, k.pair.pinion.teeth, x)
     if per_pair:
         for row, mask in zip(k.per_pair, k.in_contact):
             ax.plot(xs, np.where(mask, row, np.nan), lw=0.8, ls="--", color="0.55")
@@ -175,14 +184,7 @@ def plot_transmission_error(
     ('transmission error (um)', '20 N m: 1.45 um p-p')
     """
     ax = _axes(ax)
-    if x == "mesh_periods":
-        xs = te.angle * te.pair.pinion.teeth / (2 * np.pi)
-        ax.set_xlabel("pinion rotation (mesh periods)")
-    elif x == "angle":
-        xs = te.angle
-        ax.set_xlabel("pinion angle (rad)")
-    else:
-        raise ParameterError(f"x = {x!r} is not one of 'angle', 'mesh_periods'")
+    xs = _angle_axis(ax, te.angle, te.pair.pinion.teeth, x)
     if label is None:
         label = f"{te.torque:g} N m: {te.peak_to_peak * 1e6:.3g} um p-p"
     ax.plot(xs, np.where(te.unloaded, np.nan, te.te) * 1e6, label=label, **{"lw": 1.4, **line_kwargs})
