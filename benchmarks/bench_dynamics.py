@@ -82,7 +82,11 @@ def run_real_gears(repeats, ideal_s):
     cases = {"3 um long tip relief": gearsim.System.paper(pair=pair_with(modification=relief))}
     if hasattr(gearsim, "ToothErrors"):
         errors = gearsim.ToothErrors.iso1328(6, seed=0)
-        cases["ISO 1328 grade 6 + relief"] = gearsim.System.paper(pair=pair_with(modification=relief, errors=errors))
+        # with the ISO/TR 10064-2 minimum backlash: pitch deviations without clearance jam the
+        # mesh on the back flanks (simulate warns), which no real gearbox runs
+        graded = pair_with(modification=relief, errors=errors)
+        backlash = 0.5 * graded.minimum_backlash if hasattr(graded, "minimum_backlash") else 0.0
+        cases["ISO 1328 grade 6 + relief"] = gearsim.System.paper(pair=graded, backlash=backlash)
     cases["imposed TE 0.5 um"] = gearsim.System.paper(transmission_error=((0.5e-6, 1, 0.0),))
     out = {}
     print(f"\nReal gears (per-pair contact), {DURATION:g} simulated s, rtol {RTOL:g}")

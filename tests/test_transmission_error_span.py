@@ -13,7 +13,6 @@ import pytest
 
 import gearsim
 from gearsim.errors import ParameterError, ParameterTypeError, ValidityWarning
-from gearsim.stiffness.transmission_error import _span
 
 PAPER = gearsim.GearPair.paper()
 Z1, Z2 = PAPER.pinion.teeth, PAPER.wheel.teeth
@@ -84,7 +83,7 @@ def test_the_default_span_of_tooth_errors(pinion, wheel, periods):
         te = gearsim.static_transmission_error(pair, 20.0, points_per_mesh=10)
         h = gearsim.harris_map(pair, [20.0], [None], points_per_mesh=10)
     assert te.mesh_periods == periods
-    assert _span(pair, None) == periods  # the span design_tip_relief searches over
+    # the map over the default span (revolution None) is what design_tip_relief evaluates
     assert h.peak_to_peak[0, 0] == pytest.approx(te.peak_to_peak, rel=1e-12)
 
 
@@ -112,8 +111,8 @@ def test_harris_map_takes_the_same_span():
     (1, ParameterTypeError, r"^revolution must be None, a bool or 'hunting', got int 1$"),
     (0.0, ParameterTypeError, r"^revolution must be None, a bool or 'hunting', got float 0\.0$"),
     ([True], ParameterTypeError, r"^revolution must be None, a bool or 'hunting', got list \[True\]$"),
-    ("Hunting", ParameterError, r"^revolution = 'Hunting' is not one of None, False, True, 'hunting'$"),
-    ("auto", ParameterError, r"^revolution = 'auto' is not one of None, False, True, 'hunting'$"),
+    ("Hunting", ParameterError, r"^revolution = 'Hunting' is out of range: one of None, False, True, 'hunting'$"),
+    ("auto", ParameterError, r"^revolution = 'auto' is out of range: one of None, False, True, 'hunting'$"),
 ])
 def test_a_bad_revolution_is_refused(value, error, match):
     with pytest.raises(error, match=match):
