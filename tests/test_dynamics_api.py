@@ -3,6 +3,7 @@
 import _thread
 import dataclasses
 import math
+import signal
 import threading
 import time
 
@@ -142,9 +143,12 @@ def test_solver_failure_raises_with_the_time_reached():
 
 
 def test_ctrl_c_interrupts_a_long_simulation():
-    # Ctrl-C every 0.3 s until the call returns: a KeyboardInterrupt that lands in a finalizer
-    # the garbage collector runs at that moment is swallowed by Python ("Exception ignored"),
-    # which a long test session can meet; the next one reaches the kernel's poll
+    # Python's own SIGINT handler for the duration: interrupt_main() does nothing when the
+    # handler is not a Python one, and something earlier in a full session can leave another
+    # (the full suite met it twice, no subset of the files before this one does). Ctrl-C is
+    # pressed every 0.3 s until the call returns: a KeyboardInterrupt that lands in a
+    # finalizer the garbage collector runs at that moment is swallowed by Python.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     stop = threading.Event()
 
     def press():
@@ -160,6 +164,7 @@ def test_ctrl_c_interrupts_a_long_simulation():
     finally:
         stop.set()
         presser.join()
+        signal.signal(signal.SIGINT, previous)
     assert time.perf_counter() - start < 2.0
 
 
