@@ -43,6 +43,8 @@ __all__ = [
     "speed_time_at",
     "simulate",
     "simulate_many",
+    "kurtogram",
+    "kurtogram_cell",
     "check_design_torque",
     "check_torque",
     "relief_design_bounds",
@@ -407,3 +409,9 @@ def relief_design_bounds(
 ) -> tuple[float, float | None, list[str]]: ...  # m, m, warnings
 def iso_minimum_backlash(pinion: _GearLike, wheel: _GearLike) -> float: ...  # m, the whole gap
 def check_torque(pinion: _GearLike, wheel: _GearLike, name: str, torque: float) -> list[str]: ...  # N mm warnings
+def kurtogram(
+    x: npt.NDArray[np.float64], levels: int | None = None, clip: bool = True
+) -> tuple[int, npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...  # levels, level per row, (rows, 3 2^levels)
+def kurtogram_cell(
+    x: npt.NDArray[np.float64], levels: int, row: int, cell: int
+) -> tuple[npt.NDArray[np.complex128], int, float]: ...  # values, decimation factor, input index of output 0

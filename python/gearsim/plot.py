@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     import matplotlib.axes
 
     from .dynamics.response import Response
+    from .signal.kurtogram import Kurtogram
     from .signal.peaks import MaxComponent
     from .signal.spectral import Spectrum
     from .signal.timefrequency import TimeFrequency
@@ -34,7 +35,7 @@ if TYPE_CHECKING:
     from .stiffness.transmission_error import HarrisMap, TransmissionError
     from .studies import Study
 
-__all__ = ["SCALES", "plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_transmission_error",
+__all__ = ["SCALES", "plot_kurtogram", "plot_mesh_stiffness", "plot_crack_family", "plot_pair_stiffness", "plot_transmission_error",
            "plot_harris_map", "plot_response", "plot_spectrum",
            "plot_waterfall", "plot_time_frequency", "plot_max_components", "plot_residual"]
 
@@ -566,3 +567,33 @@ def plot_residual(
     a0.grid(alpha=0.3)
     plot_spectrum(d.spectrum("residual"), ax=a1, fmax=fmax, unit=unit)
     return fig
+
+
+def plot_kurtogram(k: Kurtogram, ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
+    """A fast kurtogram: kurtosis by level (rows) and frequency (Hz), the best cell outlined.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, gearsim
+    >>> ax = gearsim.kurtogram(np.random.default_rng(0).standard_normal(4096), 20000.0).plot()
+    >>> ax.get_xlabel(), ax.get_ylabel()
+    ('frequency (Hz)', 'level')
+    """
+    import matplotlib.patches
+
+    ax = _axes(ax)
+    rows = k.kurtosis.shape[0]
+    mesh = ax.pcolormesh(np.linspace(0.0, k.fs / 2, k.kurtosis.shape[1] + 1), np.arange(rows + 1), k.kurtosis,
+                         cmap="viridis", shading="flat")
+    ax.figure.colorbar(mesh, ax=ax, label="spectral kurtosis")
+    ax.set_yticks(np.arange(rows) + 0.5, [f"{x:.3g}" for x in k.level])
+    ax.invert_yaxis()
+    fc, bw, level = k.best
+    row = int(np.argmin(np.abs(k.level - level)))
+    ax.add_patch(matplotlib.patches.Rectangle((fc - bw / 2, row), bw, 1.0, fill=False, ec="r", lw=1.5))
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("level")
+    ax.set_title(f"best: {fc:.6g} Hz, bandwidth {bw:.4g} Hz, level {level:.3g}")
+    return ax

@@ -17,6 +17,9 @@ mod _core {
 
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, check_frequencies, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
+    // the fast kurtogram (docs/signal.md §12)
+    #[pymodule_export]
+    use super::signal::{kurtogram, kurtogram_cell};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]

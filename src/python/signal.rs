@@ -300,3 +300,38 @@ pub fn check_frequencies(py: Python<'_>, fs: f64, mesh_frequency: Option<f64>, r
     };
     run().map_err(|e| to_py(py, e))
 }
+
+/// Fast kurtogram (`signal::kurtogram`): (levels, level per row, kurtosis (rows, 3 2^levels));
+/// Ctrl-C stops it between levels.
+#[pyfunction]
+#[pyo3(signature = (x, levels=None, clip=true))]
+pub fn kurtogram<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    levels: Option<i64>,
+    clip: bool,
+) -> PyResult<(usize, Bound<'py, PyArray1<f64>>, Bound<'py, PyAny>)> {
+    let v = x.as_array().to_vec();
+    let k = interruptible(py, &None, |c| {
+        crate::signal::kurtogram::kurtogram(&v, levels, clip, &|| c.load(std::sync::atomic::Ordering::Relaxed))
+    })?
+    .map_err(|e| to_py(py, e))?;
+    let shape = (k.level.len(), k.columns);
+    Ok((k.levels, k.level.into_pyarray(py), array2(py, shape, k.kurtosis)?))
+}
+
+/// The complex envelope of one kurtogram cell (`signal::kurtogram::cell_envelope`): (values,
+/// decimation factor, input index of output 0).
+#[pyfunction]
+pub fn kurtogram_cell<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    levels: i64,
+    row: usize,
+    cell: usize,
+) -> PyResult<(Bound<'py, PyArray1<Complex64>>, usize, f64)> {
+    let v = x.as_array().to_vec();
+    let (c, factor, offset) =
+        py.detach(|| crate::signal::kurtogram::cell_envelope(&v, levels, row, cell)).map_err(|e| to_py(py, e))?;
+    Ok((c.into_pyarray(py), factor, offset))
+}

@@ -4,6 +4,7 @@
 pub mod analytic;
 pub mod cwt;
 pub mod indicators;
+pub mod kurtogram;
 pub mod spectrum;
 pub mod tfr;
 pub mod tsa;

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from .wavelet import cwt
 from .condition import Indicators, indicators
+from .kurtogram import Kurtogram, KurtogramCell, kurtogram
 from .measurement import band_energies, measure, transfer_path
 from .peaks import MaxComponent, max_component, peak_times, shock_times
 from .spectral import Spectrum, analytic_signal, spectrum
@@ -22,4 +23,5 @@ from .synchronous import Decomposition, TimeSynchronousAverage, residual, tsa
 
 __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", "tsa", "Decomposition", "residual",
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
-           "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure"]
+           "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure", "Kurtogram",
+           "KurtogramCell", "kurtogram"]
