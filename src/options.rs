@@ -66,6 +66,7 @@ use crate::dynamics::batch::MethodChoice;
 use crate::dynamics::params::{DeadZone, FrictionSplit, LeverRadius, Load, MeshDamping};
 use crate::dynamics::simulate::TvmsModel;
 use crate::signal::cwt::{Normalization, WaveletFamily};
+use crate::signal::envelope::EnvelopeKind;
 use crate::signal::spectrum::Window;
 use crate::stiffness::crack::{CrackedGear, MeasuredFrom};
 use crate::stiffness::separation::ReliefShape;
@@ -87,6 +88,7 @@ pub const TABLE: &[(&str, &[&str])] = &[
     (WaveletFamily::PARAMETER, WaveletFamily::NAMES),
     (Normalization::PARAMETER, Normalization::NAMES),
     (ReliefShape::PARAMETER, ReliefShape::NAMES),
+    (EnvelopeKind::PARAMETER, EnvelopeKind::NAMES),
 ];
 
 #[cfg(test)]

@@ -10,6 +10,10 @@ __all__ = [
     "__version__",
     "amplitude_spectrum",
     "analytic_signal",
+    "envelope_spectrum",
+    "spectral_kurtosis",
+    "cepstrum",
+    "prewhiten",
     "cwt",
     "decompose",
     "indicators",
@@ -302,6 +306,14 @@ def analytic_signal(x: npt.NDArray[np.float64]) -> npt.NDArray[np.complex128]: .
 def amplitude_spectrum(
     x: npt.NDArray[np.float64], fs: float, window: str, detrend: bool
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def envelope_spectrum(
+    x: npt.NDArray[np.float64], fs: float, band: tuple[float, float] | None, kind: str, window: str
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def spectral_kurtosis(
+    x: npt.NDArray[np.float64], fs: float, nperseg: int, hop: int | None, window: str, correct_bias: bool
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int, float]: ...
+def cepstrum(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def prewhiten(x: npt.NDArray[np.float64], eps: float) -> npt.NDArray[np.float64]: ...
 def tsa(x: npt.NDArray[np.float64], fs: float, rotation_frequency: float) -> tuple[npt.NDArray[np.float64], int, bool]: ...
 def decompose(
     x: npt.NDArray[np.float64],

@@ -17,6 +17,9 @@ mod _core {
 
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, check_frequencies, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
+    // envelope, spectral kurtosis, cepstrum (docs/signal.md §12-14)
+    #[pymodule_export]
+    use super::signal::{cepstrum, envelope_spectrum, prewhiten, spectral_kurtosis};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]

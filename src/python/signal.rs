@@ -2,7 +2,7 @@
 use super::errors::to_py;
 use super::runtime::{array2, interruptible, pool};
 use crate::error::GearError;
-use crate::signal::{Double, Precision, Single, analytic, cwt as wavelet, indicators as ind, spectrum, tfr, tsa as sync};
+use crate::signal::{Double, Precision, Single, analytic, cepstrum as cep, cwt as wavelet, envelope, indicators as ind, kurtosis, spectrum, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -30,6 +30,59 @@ pub fn amplitude_spectrum<'py>(
     let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
     let (f, a) = py.detach(|| spectrum::amplitude_spectrum(&v, fs, w, detrend)).map_err(|e| to_py(py, e))?;
     Ok((f.into_pyarray(py), a.into_pyarray(py)))
+}
+
+/// Envelope spectrum: (frequencies, amplitudes) of the mean-removed squared or plain envelope.
+#[pyfunction]
+#[pyo3(signature = (x, fs, band, kind, window))]
+pub fn envelope_spectrum<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    band: Option<(f64, f64)>,
+    kind: &str,
+    window: &str,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let v = x.as_array().to_vec();
+    let k: envelope::EnvelopeKind = kind.parse().map_err(|e| to_py(py, e))?;
+    let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
+    let (f, a) = py.detach(|| envelope::envelope_spectrum(&v, fs, band, k, w)).map_err(|e| to_py(py, e))?;
+    Ok((f.into_pyarray(py), a.into_pyarray(py)))
+}
+
+/// Spectral kurtosis (STFT estimator): (frequencies, kurtosis, segments, effective segments).
+#[pyfunction]
+#[pyo3(signature = (x, fs, nperseg, hop, window, correct_bias))]
+#[allow(clippy::type_complexity)]
+pub fn spectral_kurtosis<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    nperseg: i64,
+    hop: Option<i64>,
+    window: &str,
+    correct_bias: bool,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, usize, f64)> {
+    let v = x.as_array().to_vec();
+    let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
+    let sk = py.detach(|| kurtosis::spectral_kurtosis(&v, fs, nperseg, hop, w, correct_bias)).map_err(|e| to_py(py, e))?;
+    Ok((sk.frequency.into_pyarray(py), sk.kurtosis.into_pyarray(py), sk.segments, sk.effective_segments))
+}
+
+/// Real cepstrum Re IFFT(log|X|), |X| floored at LOG_FLOOR max|X|.
+#[pyfunction]
+pub fn cepstrum<'py>(py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let v = x.as_array().to_vec();
+    let c = py.detach(|| cep::real_cepstrum(&v)).map_err(|e| to_py(py, e))?;
+    Ok(c.into_pyarray(py))
+}
+
+/// Cepstral prewhitening Re IFFT(X/|X|), bins with |X| <= eps max|X| zeroed.
+#[pyfunction]
+pub fn prewhiten<'py>(py: Python<'py>, x: PyReadonlyArray1<'py, f64>, eps: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let v = x.as_array().to_vec();
+    let y = py.detach(|| cep::prewhiten(&v, eps)).map_err(|e| to_py(py, e))?;
+    Ok(y.into_pyarray(py))
 }
 
 /// Time-synchronous average: (average, revolutions, resampled).

@@ -1,9 +1,13 @@
 //! Signal processing for crack detection, independent of the gear model (any 1-D signal):
 //! spectra, the analytic signal, time-synchronous averaging, the residual and difference
-//! signals and the gear condition indicators (docs/signal.md §2-5).
+//! signals, the gear condition indicators, the envelope spectrum, spectral kurtosis and the
+//! cepstrum (docs/signal.md §2-5, §12-14).
 pub mod analytic;
+pub mod cepstrum;
 pub mod cwt;
+pub mod envelope;
 pub mod indicators;
+pub mod kurtosis;
 pub mod spectrum;
 pub mod tfr;
 pub mod tsa;

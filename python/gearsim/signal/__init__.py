@@ -1,7 +1,7 @@
 """Signal processing for crack detection: spectrum, analytic signal, time-synchronous
 average, regular/residual/difference signals, gear condition indicators, the SPWVD, CWT and
-S-transform, peak picking, and the measurement chain (transfer path, noise) applied to a
-simulated signal.
+S-transform, peak picking, the envelope spectrum, spectral kurtosis, the cepstrum and
+prewhitening, and the measurement chain (transfer path, noise) applied to a simulated signal.
 
 Works on any 1-D signal sampled at ``fs`` (Hz); the kernels run in Rust (``src/signal``) with
 the GIL released. Definitions follow Lebold et al. (2000) and the MATLAB Predictive
@@ -13,6 +13,8 @@ kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). See
 from __future__ import annotations
 
 from .wavelet import cwt
+from .cepstral import Cepstrum, cepstrum, prewhiten
+from .envelope import SpectralKurtosis, envelope_spectrum, spectral_kurtosis
 from .condition import Indicators, indicators
 from .measurement import band_energies, measure, transfer_path
 from .peaks import MaxComponent, max_component, peak_times, shock_times
@@ -22,4 +24,5 @@ from .synchronous import Decomposition, TimeSynchronousAverage, residual, tsa
 
 __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", "tsa", "Decomposition", "residual",
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
-           "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure"]
+           "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure",
+           "envelope_spectrum", "SpectralKurtosis", "spectral_kurtosis", "Cepstrum", "cepstrum", "prewhiten"]
