@@ -48,7 +48,8 @@ def parameter_literals(func):
 def test_the_kernel_table_lists_every_option():
     assert OPTIONS == _core.options()
     assert set(OPTIONS) == {"mesh_damping", "friction_split", "deadzone_on", "radius", "load", "tvms", "root_model",
-                            "method", "gear", "measured_from", "window", "wavelet", "normalization", "shape"}
+                            "method", "gear", "measured_from", "window", "wavelet", "normalization", "shape",
+                            "kind"}
     assert all(isinstance(names, tuple) and names and all(isinstance(n, str) for n in names) for names in OPTIONS.values())
 
 
@@ -64,6 +65,8 @@ def test_the_kernel_table_lists_every_option():
     ("studies.crack_growth", lambda: parameter_literals(gearsim.studies.crack_growth)),
     ("spectrum", lambda: parameter_literals(gearsim.spectrum)),
     ("cwt", lambda: parameter_literals(gearsim.cwt)),
+    ("envelope_spectrum", lambda: parameter_literals(gearsim.envelope_spectrum)),
+    ("spectral_kurtosis", lambda: parameter_literals(gearsim.spectral_kurtosis)),
 ])
 def test_literal_hints_match_the_kernel(where, literals):
     # the Literal hints are hand-written for type checkers; they must not drift from the kernel
@@ -106,6 +109,7 @@ def test_a_bad_option_elsewhere_names_the_choices(paper_pair):
         ("window", lambda: gearsim.spectrum(x, 20000.0, window="hanning")),
         ("wavelet", lambda: gearsim.cwt(x, 20000.0, [1000.0], wavelet="mexican_hat")),
         ("normalization", lambda: gearsim.cwt(x, 20000.0, [1000.0], normalization="l3")),
+        ("kind", lambda: gearsim.envelope_spectrum(x, 20000.0, kind="square")),
     ]
     for name, call in cases:
         with pytest.raises(ParameterError, match=rf"^{name} = '\w+' is not one of {choices(name)}$"):

@@ -70,8 +70,9 @@ mod tests {
 
     #[test]
     fn an_echo_gives_its_rahmonics() {
-        // x = s + a s(n - D) (circular): log|1 + a e^{-iwD}| puts (-1)^{k+1} a^k / (2k) at k D
-        let n = 2000;
+        // x = s + a s(n - D) (circular): log|1 + a e^{-iwD}| puts (-1)^{k+1} a^k / (2k) at k D,
+        // and at -k D mod N: N = 40 D leaves the aliased a^39 / 78 below round-off
+        let n = 4000;
         // a 64-bit LCG (Knuth's MMIX constants): a broadband s, no bin near the log floor
         let mut state: u64 = 1;
         let s: Vec<f64> = (0..n)
