@@ -54,9 +54,9 @@ def test_am_tone_reads_its_modulation():
     ses = gearsim.envelope_spectrum(x, FS, band=(2500.0, 3500.0), window="rectangular")
     assert plain.amplitude[40] == pytest.approx(1.0, abs=1e-12)
     assert ses.amplitude[40] == pytest.approx(4.0, abs=1e-12) and ses.amplitude[80] == pytest.approx(0.5, abs=1e-12)
-    others = np.delete(ses.amplitude, [40, 80])
-    assert others.max() < 3e-13
-    assert np.delete(plain.amplitude, [40]).max() < 3e-13
+    # every other bin is round-off (2.6e-13 here; the FFT's rounding varies with its SIMD path)
+    assert np.delete(ses.amplitude, [40, 80]).max() < 1e-12
+    assert np.delete(plain.amplitude, [40]).max() < 1e-12
 
 
 BAND_RANGE = r"is out of range: \(f1, f2\) Hz with 0 < f1 < f2 < fs/2 = 10000.0 Hz and f2 - f1 >= 2 fs/N = 20 Hz \(N = 2000 samples\)$"
@@ -147,22 +147,23 @@ def k_eff(window, nperseg, hop, k):
 
 
 def test_gaussian_noise_is_zero_within_its_standard_error():
-    # Var SK = 4 / K_eff per bin (delta method; K_eff counts overlap as |rho_l|^4). Neighbouring
-    # bins of a Hann window correlate as |rho|^4 with rho = -2/3 (one bin apart) and 1/6 (two).
-    x = np.random.default_rng(12).standard_normal(2**18)
-    sk = gearsim.spectral_kurtosis(x, FS, nperseg=256)
+    # Var SK = 4 / K_eff per bin (delta method; K_eff counts overlap as |rho_l|^4), mean -2/K.
+    # Neighbouring bins of a Hann window correlate as |rho|^4, rho = -2/3 (one bin apart) and
+    # 1/6 (two), which sets the standard error of a mean over bins.
+    rng = np.random.default_rng(12)
+    records = [gearsim.spectral_kurtosis(rng.standard_normal(2**18), FS, nperseg=256) for _ in range(8)]
+    sk = records[0]
     assert sk.effective_segments == pytest.approx(k_eff("hann", 256, 64, sk.segments), rel=1e-12)
-    assert sk.segments / sk.effective_segments == pytest.approx(1.37, abs=0.01)
-    inner = sk.kurtosis[1:128]
+    assert sk.segments / sk.effective_segments == pytest.approx(1.38, abs=0.01)
+    inner = np.stack([r.kurtosis[1:128] for r in records])
     per_bin = 4 / sk.effective_segments
     se = np.sqrt(per_bin / inner.size * (1 + 2 * ((2 / 3) ** 4 + (1 / 6) ** 4)))
-    bias = -2 / sk.segments
-    assert abs(inner.mean() - bias) < 3 * se, (inner.mean(), se)
+    assert abs(inner.mean() + 2 / sk.segments) < 3 * se, (inner.mean(), se)  # measured: 1.2 se
     assert abs(inner.mean()) < 3 * se
-    # the spread across bins matches the derived variance (127 correlated bins: +-30 % is 2 sigma)
-    assert inner.var() == pytest.approx(per_bin, rel=0.3)
+    # the spread across bins is the derived variance: 8 x 127 bins give it to about 5 %
+    assert inner.var(axis=1).mean() == pytest.approx(per_bin, rel=0.2)
     assert sk.threshold(0.01) == pytest.approx(2.3263478740 * 2 / np.sqrt(sk.effective_segments), rel=1e-9)
-    assert np.mean(inner > sk.threshold(0.05)) < 0.15
+    assert 0.01 < np.mean(inner > sk.threshold(0.05)) < 0.1
 
 
 def test_result_object():

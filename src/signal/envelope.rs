@@ -97,7 +97,7 @@ mod tests {
         let (_, sq) = envelope_spectrum(&x, 20000.0, band, EnvelopeKind::Squared, Window::Rectangular).unwrap();
         assert!((plain[40] - 1.0).abs() < 1e-12, "{}", plain[40]);
         assert!((sq[40] - 4.0).abs() < 1e-12 && (sq[80] - 0.5).abs() < 1e-12, "{} {}", sq[40], sq[80]);
-        assert!(sq.iter().enumerate().all(|(k, a)| k == 40 || k == 80 || *a < 3e-13));
+        assert!(sq.iter().enumerate().all(|(k, a)| k == 40 || k == 80 || *a < 1e-12));
     }
 
     #[test]
