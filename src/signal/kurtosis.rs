@@ -5,6 +5,8 @@ use super::spectrum::Window;
 use super::{check_fs, check_signal};
 use crate::error::{GearError, Result};
 use realfft::RealFftPlanner;
+use rustfft::FftPlanner;
+use rustfft::num_complex::Complex64;
 
 pub struct SpectralKurtosis {
     pub frequency: Vec<f64>,
@@ -75,18 +77,10 @@ pub fn spectral_kurtosis(x: &[f64], fs: f64, nperseg: i64, hop: Option<i64>, win
 /// excess kurtosis of a real Gaussian's bins near 0 and N/2, where X(f) and X(-f) overlap.
 fn bias_correction(w: &[f64], bins: usize) -> Vec<f64> {
     let n = w.len();
-    let w2: Vec<f64> = w.iter().map(|v| v * v).collect();
-    let dft = |m: usize| -> f64 {
-        let (mut re, mut im) = (0.0, 0.0);
-        for (i, v) in w2.iter().enumerate() {
-            let phase = -2.0 * std::f64::consts::PI * ((m * i) % n) as f64 / n as f64;
-            re += v * phase.cos();
-            im += v * phase.sin();
-        }
-        re * re + im * im
-    };
-    let zero = dft(0);
-    (0..bins).map(|b| dft((2 * b) % n) / zero).collect()
+    let mut w2: Vec<Complex64> = w.iter().map(|v| Complex64::new(v * v, 0.0)).collect();
+    FftPlanner::<f64>::new().plan_fft_forward(n).process(&mut w2);
+    let zero = w2[0].norm_sqr();
+    (0..bins).map(|b| w2[(2 * b) % n].norm_sqr() / zero).collect()
 }
 
 fn effective_segments(w: &[f64], hop: usize, k: usize) -> f64 {

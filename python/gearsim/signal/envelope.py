@@ -90,7 +90,7 @@ class SpectralKurtosis:
     """Spectral kurtosis SK(f) = <|X_j(f)|^4> / <|X_j(f)|^2>^2 - 2 over the ``segments``
     STFT segments (Antoni 2006): 0 for stationary Gaussian noise, -1 for a pure tone, large
     positive in a band of repeated transients. Bins 0 and nperseg/2 are NaN unless
-    ``correct_bias`` (docs/signal.md §13)."""
+    ``correct_bias``, and so is a bin that holds no power in any segment (docs/signal.md §13)."""
 
     frequency: np.ndarray
     kurtosis: np.ndarray
