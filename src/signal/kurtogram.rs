@@ -1,5 +1,5 @@
 //! Fast kurtogram (Antoni 2007, "Fast computation of the kurtogram for the detection of
-//! transient faults", MSSP 21(1):108-124), docs/signal.md §12: the kurtosis of the complex
+//! transient faults", MSSP 21(1):108-124), docs/signal.md §15: the kurtosis of the complex
 //! envelope in every cell of a 1/3-binary tree of quasi-analytic filters, and the decimated
 //! envelope of any one cell.
 //!

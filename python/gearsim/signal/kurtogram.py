@@ -1,6 +1,6 @@
 """The fast kurtogram (Antoni 2007): spectral kurtosis over a 1/3-binary tree of band-pass
 filters, the band where a record is most impulsive, and that band's complex envelope (Rust
-kernel in ``src/signal/kurtogram.rs``, docs/signal.md §12)."""
+kernel in ``src/signal/kurtogram.rs``, docs/signal.md §15)."""
 
 from __future__ import annotations
 
