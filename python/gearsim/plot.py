@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     import matplotlib.axes
 
     from .dynamics.response import Response
-    from .signal.kurtogram import Kurtogram
+    from .signal.filterbank import Kurtogram
     from .signal.peaks import MaxComponent
     from .signal.spectral import Spectrum
     from .signal.timefrequency import TimeFrequency

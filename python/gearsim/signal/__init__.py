@@ -16,7 +16,7 @@ from .wavelet import cwt
 from .cepstral import Cepstrum, cepstrum, prewhiten
 from .envelope import SpectralKurtosis, envelope_spectrum, spectral_kurtosis
 from .condition import Indicators, indicators
-from .kurtogram import Kurtogram, KurtogramCell, kurtogram
+from .filterbank import Kurtogram, KurtogramCell, kurtogram
 from .measurement import band_energies, measure, transfer_path
 from .peaks import MaxComponent, max_component, peak_times, shock_times
 from .spectral import Spectrum, analytic_signal, spectrum
