@@ -10,6 +10,10 @@ __all__ = [
     "__version__",
     "amplitude_spectrum",
     "analytic_signal",
+    "envelope_spectrum",
+    "spectral_kurtosis",
+    "cepstrum",
+    "prewhiten",
     "cwt",
     "decompose",
     "indicators",
@@ -43,6 +47,8 @@ __all__ = [
     "speed_time_at",
     "simulate",
     "simulate_many",
+    "kurtogram",
+    "kurtogram_cell",
     "check_design_torque",
     "check_torque",
     "relief_design_bounds",
@@ -302,6 +308,14 @@ def analytic_signal(x: npt.NDArray[np.float64]) -> npt.NDArray[np.complex128]: .
 def amplitude_spectrum(
     x: npt.NDArray[np.float64], fs: float, window: str, detrend: bool
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def envelope_spectrum(
+    x: npt.NDArray[np.float64], fs: float, band: tuple[float, float] | None, kind: str, window: str
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def spectral_kurtosis(
+    x: npt.NDArray[np.float64], fs: float, nperseg: int, hop: int | None, window: str, correct_bias: bool
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int, float]: ...
+def cepstrum(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def prewhiten(x: npt.NDArray[np.float64], eps: float) -> npt.NDArray[np.float64]: ...
 def tsa(x: npt.NDArray[np.float64], fs: float, rotation_frequency: float) -> tuple[npt.NDArray[np.float64], int, bool]: ...
 def decompose(
     x: npt.NDArray[np.float64],
@@ -407,3 +421,9 @@ def relief_design_bounds(
 ) -> tuple[float, float | None, list[str]]: ...  # m, m, warnings
 def iso_minimum_backlash(pinion: _GearLike, wheel: _GearLike) -> float: ...  # m, the whole gap
 def check_torque(pinion: _GearLike, wheel: _GearLike, name: str, torque: float) -> list[str]: ...  # N mm warnings
+def kurtogram(
+    x: npt.NDArray[np.float64], levels: int | None = None, clip: bool = True
+) -> tuple[int, npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...  # levels, level per row, (rows, 3 2^levels)
+def kurtogram_cell(
+    x: npt.NDArray[np.float64], levels: int, row: int, cell: int
+) -> tuple[npt.NDArray[np.complex128], int, float]: ...  # values, decimation factor, input index of output 0

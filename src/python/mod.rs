@@ -17,6 +17,12 @@ mod _core {
 
     #[pymodule_export]
     use super::signal::{amplitude_spectrum, analytic_signal, check_frequencies, cwt, decompose, indicators, istransform, spwvd, stransform, tsa};
+    // envelope, spectral kurtosis, cepstrum (docs/signal.md §12-14)
+    #[pymodule_export]
+    use super::signal::{cepstrum, envelope_spectrum, prewhiten, spectral_kurtosis};
+    // the fast kurtogram (docs/signal.md §15)
+    #[pymodule_export]
+    use super::signal::{kurtogram, kurtogram_cell};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]

@@ -2,7 +2,7 @@
 use super::errors::to_py;
 use super::runtime::{array2, interruptible, pool};
 use crate::error::GearError;
-use crate::signal::{Double, Precision, Single, analytic, cwt as wavelet, indicators as ind, spectrum, tfr, tsa as sync};
+use crate::signal::{Double, Precision, Single, analytic, cepstrum as cep, cwt as wavelet, envelope, indicators as ind, kurtosis, spectrum, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -30,6 +30,59 @@ pub fn amplitude_spectrum<'py>(
     let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
     let (f, a) = py.detach(|| spectrum::amplitude_spectrum(&v, fs, w, detrend)).map_err(|e| to_py(py, e))?;
     Ok((f.into_pyarray(py), a.into_pyarray(py)))
+}
+
+/// Envelope spectrum: (frequencies, amplitudes) of the mean-removed squared or plain envelope.
+#[pyfunction]
+#[pyo3(signature = (x, fs, band, kind, window))]
+pub fn envelope_spectrum<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    band: Option<(f64, f64)>,
+    kind: &str,
+    window: &str,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let v = x.as_array().to_vec();
+    let k: envelope::EnvelopeKind = kind.parse().map_err(|e| to_py(py, e))?;
+    let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
+    let (f, a) = py.detach(|| envelope::envelope_spectrum(&v, fs, band, k, w)).map_err(|e| to_py(py, e))?;
+    Ok((f.into_pyarray(py), a.into_pyarray(py)))
+}
+
+/// Spectral kurtosis (STFT estimator): (frequencies, kurtosis, segments, effective segments).
+#[pyfunction]
+#[pyo3(signature = (x, fs, nperseg, hop, window, correct_bias))]
+#[allow(clippy::type_complexity)]
+pub fn spectral_kurtosis<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    nperseg: i64,
+    hop: Option<i64>,
+    window: &str,
+    correct_bias: bool,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, usize, f64)> {
+    let v = x.as_array().to_vec();
+    let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
+    let sk = py.detach(|| kurtosis::spectral_kurtosis(&v, fs, nperseg, hop, w, correct_bias)).map_err(|e| to_py(py, e))?;
+    Ok((sk.frequency.into_pyarray(py), sk.kurtosis.into_pyarray(py), sk.segments, sk.effective_segments))
+}
+
+/// Real cepstrum Re IFFT(log|X|), |X| floored at LOG_FLOOR max|X|.
+#[pyfunction]
+pub fn cepstrum<'py>(py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let v = x.as_array().to_vec();
+    let c = py.detach(|| cep::real_cepstrum(&v)).map_err(|e| to_py(py, e))?;
+    Ok(c.into_pyarray(py))
+}
+
+/// Cepstral prewhitening Re IFFT(X/|X|), bins with |X| <= eps max|X| zeroed.
+#[pyfunction]
+pub fn prewhiten<'py>(py: Python<'py>, x: PyReadonlyArray1<'py, f64>, eps: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let v = x.as_array().to_vec();
+    let y = py.detach(|| cep::prewhiten(&v, eps)).map_err(|e| to_py(py, e))?;
+    Ok(y.into_pyarray(py))
 }
 
 /// Time-synchronous average: (average, revolutions, resampled).
@@ -299,4 +352,39 @@ pub fn check_frequencies(py: Python<'_>, fs: f64, mesh_frequency: Option<f64>, r
         Ok(())
     };
     run().map_err(|e| to_py(py, e))
+}
+
+/// Fast kurtogram (`signal::kurtogram`): (levels, level per row, kurtosis (rows, 3 2^levels));
+/// Ctrl-C stops it between levels.
+#[pyfunction]
+#[pyo3(signature = (x, levels=None, clip=true))]
+pub fn kurtogram<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    levels: Option<i64>,
+    clip: bool,
+) -> PyResult<(usize, Bound<'py, PyArray1<f64>>, Bound<'py, PyAny>)> {
+    let v = x.as_array().to_vec();
+    let k = interruptible(py, &None, |c| {
+        crate::signal::kurtogram::kurtogram(&v, levels, clip, &|| c.load(std::sync::atomic::Ordering::Relaxed))
+    })?
+    .map_err(|e| to_py(py, e))?;
+    let shape = (k.level.len(), k.columns);
+    Ok((k.levels, k.level.into_pyarray(py), array2(py, shape, k.kurtosis)?))
+}
+
+/// The complex envelope of one kurtogram cell (`signal::kurtogram::cell_envelope`): (values,
+/// decimation factor, input index of output 0).
+#[pyfunction]
+pub fn kurtogram_cell<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    levels: i64,
+    row: usize,
+    cell: usize,
+) -> PyResult<(Bound<'py, PyArray1<Complex64>>, usize, f64)> {
+    let v = x.as_array().to_vec();
+    let (c, factor, offset) =
+        py.detach(|| crate::signal::kurtogram::cell_envelope(&v, levels, row, cell)).map_err(|e| to_py(py, e))?;
+    Ok((c.into_pyarray(py), factor, offset))
 }
