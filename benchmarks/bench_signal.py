@@ -1,4 +1,4 @@
-"""Benchmark gearsim's time-frequency transforms against tftb, stockwell and PyWavelets.
+"""Benchmark gearsim's transforms and kurtogram: tftb, stockwell, PyWavelets, PySDKit, openconmo.
 
 One 0.1 s record at 20 kHz (N = 2000) of a synthetic gear signal (harmonics at 1-5 kHz
 plus white noise) goes through three cases:
@@ -15,6 +15,13 @@ plus white noise) goes through three cases:
    against ``pywt.cwt(method="fft")`` with the wavelet ``cmor2.0-{omega0/2pi}`` and
    scales ``omega0 fs / (2 pi f)``; agreement is the median of |pywt| / |gearsim|
    (close to, not exactly, 1: pywt discretises the wavelet differently).
+4. Fast kurtogram, N = 2^16 (3.3 s at 20 kHz: 1000 Hz mesh tone, 4300 Hz ringing every
+   25 ms, noise), 7 levels: ``gearsim.kurtogram`` against the two ports of Antoni's code on
+   the package index, ``pysdkit.utils.fast_kurtogram`` and
+   ``openconmo.kurtogram.fast_kurtogram`` (each on a copy: openconmo changes its input).
+   Agreement is max |difference| over the map. PySDKit follows the published algorithm
+   (round-off); openconmo subtracts means in place on views of its branches, so its map
+   differs by about 1e-5 (same best cell).
 
 gearsim runs on one core (``RAYON_NUM_THREADS=1`` and the BLAS/OpenMP thread counts are
 set before anything is imported) and again with ``n_threads=2``. Each time is the median
@@ -153,6 +160,37 @@ def case_cwt(gs, x, reps, peer_reps):
     return rows
 
 
+KURTOGRAM_N, KURTOGRAM_LEVELS = 2**16, 7
+
+
+def impulsive_signal(n=KURTOGRAM_N, fs=FS, seed=0):
+    """A 1000 Hz tone, decaying 4300 Hz ringing every 500 samples and 0.2 RMS noise."""
+    t = np.arange(400) / fs
+    wn, zeta = 2 * np.pi * 4300.0, 0.02
+    ring = np.exp(-zeta * wn * t) * np.sin(wn * np.sqrt(1 - zeta**2) * t)
+    x = np.cos(2 * np.pi * 1000.0 * np.arange(n) / fs)
+    for s in range(250, n - 400 + 1, 500):
+        x[s:s + 400] += ring
+    return x + 0.2 * np.random.default_rng(seed).standard_normal(n)
+
+
+def case_kurtogram(gs, reps, peer_reps):
+    x = impulsive_signal()
+    med, ts, k = timed(lambda: gs.kurtogram(x, FS, levels=KURTOGRAM_LEVELS), reps)
+    rows = [row(case="kurtogram", tool="gearsim (1 thr)", time_s=med, times_s=ts)]
+    peers = {"pysdkit": ("pysdkit.utils", lambda m: m.fast_kurtogram(x.copy(), KURTOGRAM_LEVELS, FS)[0]),
+             "openconmo": ("openconmo.kurtogram", lambda m: m.fast_kurtogram(x.copy(), FS, KURTOGRAM_LEVELS)[0])}
+    for name, (module, call) in peers.items():
+        m = optional(module)
+        if m is None:
+            continue
+        med, ts, kw = timed(lambda m=m, call=call: call(m), peer_reps)
+        diff = float(np.abs(np.asarray(kw) - k.kurtosis).max())
+        rows.append(row(case="kurtogram", tool=name, time_s=med, times_s=ts,
+                         agreement=f"max |diff| = {diff:.3g}", agreement_value=diff))
+    return rows
+
+
 def print_table(rows):
     base = {}
     print(f"\n{'case':<12} {'tool':<40} {'median time':>12} {'peer/gearsim':>17}  agreement")
@@ -185,7 +223,8 @@ def main(argv=None):
           f"repeats: gearsim {reps}, stockwell/pywt {fast_peer}, tftb {slow_peer}")
     rows = (case_spwvd(gearsim, x, reps, slow_peer)
             + case_stransform(gearsim, x, reps, fast_peer)
-            + case_cwt(gearsim, x, reps, fast_peer))
+            + case_cwt(gearsim, x, reps, fast_peer)
+            + case_kurtogram(gearsim, reps, fast_peer))
     print_table(rows)
     if args.json:
         meta = {"gearsim": gearsim.__version__, "build_profile": profile,

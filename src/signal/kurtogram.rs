@@ -76,13 +76,24 @@ impl Bank {
 
 /// Causal FIR filtering of `x` by `f`, keeping outputs `first`, `first + step`, ...
 fn filter_decimate(x: &[Complex64], f: &[Complex64], first: usize, step: usize) -> Vec<Complex64> {
-    (first..x.len())
-        .step_by(step)
-        .map(|m| {
-            let taps = f.len().min(m + 1);
-            (0..taps).map(|n| f[n] * x[m - n]).sum()
-        })
-        .collect()
+    // the filter reversed, so that each output is a dot product with a contiguous window
+    // of the input (the oldest sample first): no bounds checks in the inner loop
+    let t = f.len();
+    let rev: Vec<Complex64> = f.iter().rev().copied().collect();
+    let mut out = Vec::with_capacity(x.len().saturating_sub(first).div_ceil(step));
+    let mut m = first;
+    while m < x.len() {
+        let window = &x[(m + 1).saturating_sub(t)..=m];
+        let taps = &rev[t - window.len()..];
+        let (mut re, mut im) = (0.0, 0.0);
+        for (a, b) in window.iter().zip(taps) {
+            re += a.re * b.re - a.im * b.im;
+            im += a.re * b.im + a.im * b.re;
+        }
+        out.push(Complex64::new(re, im));
+        m += step;
+    }
+    out
 }
 
 /// The binary children of a node: low band a = (h * s)[1::2], high band
