@@ -55,7 +55,8 @@ fn shifted(p: &[f64], cycles: f64) -> Vec<Complex64> {
     p.iter().enumerate().map(|(n, &v)| Complex64::from_polar(v, 2.0 * PI * cycles * n as f64)).collect()
 }
 
-/// The filter bank: h (band [0, 1/4]), g ([1/4, 1/2], 16 taps), and the ternary h1, h2, h3.
+/// The filter bank: h (band [0, 1/4]), g ([1/4, 1/2], 16 taps), and the ternary h1, h2, h3,
+/// each stored reversed so that an output is a dot product with a contiguous input window.
 struct Bank {
     h: Vec<Complex64>,
     g: Vec<Complex64>,
@@ -66,20 +67,22 @@ impl Bank {
     fn new() -> Bank {
         let h = shifted(&prototype(BINARY_TAPS, 0.2), 1.0 / 8.0);
         // g[m] = h[15 - m] (-1)^(m+1): h[16] is dropped (Antoni's code)
-        let g = (0..BINARY_TAPS - 1).map(|m| h[BINARY_TAPS - 2 - m] * if m % 2 == 0 { -1.0 } else { 1.0 }).collect();
+        let g: Vec<Complex64> = (0..BINARY_TAPS - 1).map(|m| h[BINARY_TAPS - 2 - m] * if m % 2 == 0 { -1.0 } else { 1.0 }).collect();
         let h1 = shifted(&prototype(TERNARY_TAPS, 0.4 / 3.0), 1.0 / 12.0);
-        let h2 = h1.iter().enumerate().map(|(n, &v)| v * Complex64::from_polar(1.0, 2.0 * PI * n as f64 / 6.0)).collect();
-        let h3 = h1.iter().enumerate().map(|(n, &v)| v * Complex64::from_polar(1.0, 2.0 * PI * n as f64 / 3.0)).collect();
-        Bank { h, g, thirds: [h1, h2, h3] }
+        let turned = |cycles: f64| -> Vec<Complex64> {
+            h1.iter().enumerate().map(|(n, &v)| v * Complex64::from_polar(1.0, 2.0 * PI * n as f64 * cycles)).collect()
+        };
+        let (h2, h3) = (turned(1.0 / 6.0), turned(1.0 / 3.0));
+        let rev = |f: &[Complex64]| f.iter().rev().copied().collect::<Vec<_>>();
+        Bank { h: rev(&h), g: rev(&g), thirds: [rev(&h1), rev(&h2), rev(&h3)] }
     }
 }
 
-/// Causal FIR filtering of `x` by `f`, keeping outputs `first`, `first + step`, ...
-fn filter_decimate(x: &[Complex64], f: &[Complex64], first: usize, step: usize) -> Vec<Complex64> {
-    // the filter reversed, so that each output is a dot product with a contiguous window
-    // of the input (the oldest sample first): no bounds checks in the inner loop
-    let t = f.len();
-    let rev: Vec<Complex64> = f.iter().rev().copied().collect();
+/// Causal FIR filtering of `x` by the filter whose taps reversed are `rev`, keeping outputs
+/// `first`, `first + step`, ... (the oldest sample of each window first: no bounds checks
+/// in the inner loop).
+fn filter_decimate(x: &[Complex64], rev: &[Complex64], first: usize, step: usize) -> Vec<Complex64> {
+    let t = rev.len();
     let mut out = Vec::with_capacity(x.len().saturating_sub(first).div_ceil(step));
     let mut m = first;
     while m < x.len() {
@@ -96,17 +99,25 @@ fn filter_decimate(x: &[Complex64], f: &[Complex64], first: usize, step: usize) 
     out
 }
 
-/// The binary children of a node: low band a = (h * s)[1::2], high band
+/// One binary child of a node: the low band a = (h * s)[1::2], or the high band
 /// d = (g * s)[1::2] (-1)^(j+1).
-fn split2(s: &[Complex64], bank: &Bank) -> [Vec<Complex64>; 2] {
-    let a = filter_decimate(s, &bank.h, 1, 2);
+fn half(s: &[Complex64], bank: &Bank, high: bool) -> Vec<Complex64> {
+    if !high {
+        return filter_decimate(s, &bank.h, 1, 2);
+    }
     let mut d = filter_decimate(s, &bank.g, 1, 2);
     d.iter_mut().step_by(2).for_each(|v| *v = -*v);
-    [a, d]
+    d
 }
 
-fn split3(s: &[Complex64], bank: &Bank, k: usize) -> Vec<Complex64> {
+fn third(s: &[Complex64], bank: &Bank, k: usize) -> Vec<Complex64> {
     filter_decimate(s, &bank.thirds[k], 2, 3)
+}
+
+/// The root of the tree: the record less its mean, as complex samples.
+fn centred(x: &[f64]) -> Vec<Complex64> {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    x.iter().map(|&v| Complex64::new(v - mean, 0.0)).collect()
 }
 
 /// E|c|^4 / (E|c|^2)^2 - 2 of a complex node after the filter's start-up samples (`skip`)
@@ -155,8 +166,7 @@ pub fn kurtogram(x: &[f64], levels: Option<i64>, clip: bool, cancel: &dyn Fn() -
     check_signal("x", x)?;
     let levels = check_levels(x.len(), levels)?;
     let bank = Bank::new();
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let root: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v - mean, 0.0)).collect();
+    let root = centred(x);
     let columns = 3usize << levels;
     let rows = 2 * levels;
     let mut out = vec![0.0; rows * columns];
@@ -180,7 +190,7 @@ pub fn kurtogram(x: &[f64], levels: Option<i64>, clip: bool, cancel: &dyn Fn() -
             let mut cells = Vec::with_capacity(3 * nodes.len());
             for node in &nodes {
                 for b in 0..3 {
-                    cells.push(kurtosis(&split3(node, &bank, b), skip, false));
+                    cells.push(kurtosis(&third(node, &bank, b), skip, false));
                 }
             }
             level[2 * k] = (k - 1) as f64 + 3f64.log2();
@@ -189,7 +199,7 @@ pub fn kurtogram(x: &[f64], levels: Option<i64>, clip: bool, cancel: &dyn Fn() -
         let mut children = Vec::with_capacity(2 * nodes.len());
         let mut cells = Vec::with_capacity(2 * nodes.len());
         for node in &nodes {
-            let [a, d] = split2(node, &bank);
+            let (a, d) = (half(node, &bank, false), half(node, &bank, true));
             cells.push(kurtosis(&a, skip, false));
             cells.push(kurtosis(&d, skip - 1, false));
             children.push(a);
@@ -218,25 +228,24 @@ pub fn cell_envelope(x: &[f64], levels: i64, row: usize, cell: usize) -> Result<
     if cell >= cells {
         return Err(GearError::count("cell", cell, format!("0 <= cell < {cells}, the cells of row {row}")));
     }
-    let bank = Bank::new();
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let mut s: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v - mean, 0.0)).collect();
+    let mut s = centred(x);
     if row == 0 {
         return Ok((s.iter().map(|v| v * 2.0).collect(), 1, 0.0));
     }
+    let bank = Bank::new();
     let node = if ternary { cell / 3 } else { cell };
     // the path: binary digits of the node index, most significant first (0 low, 1 high);
     // output j of a stage sits at input index step j + first - delay of that stage
     let (mut factor, mut offset) = (1usize, 0.0);
     for bit in (0..depth).rev() {
         let high = (node >> bit) & 1 == 1;
-        s = split2(&s, &bank)[usize::from(high)].clone();
+        s = half(&s, &bank, high);
         let delay = if high { 7.0 } else { 8.0 };
         offset += factor as f64 * (1.0 - delay);
         factor *= 2;
     }
     if ternary {
-        s = split3(&s, &bank, cell % 3);
+        s = third(&s, &bank, cell % 3);
         offset += factor as f64 * (2.0 - 12.0);
         factor *= 3;
     }
