@@ -65,6 +65,7 @@ pub(crate) use options;
 use crate::dynamics::batch::MethodChoice;
 use crate::dynamics::params::{DeadZone, FrictionSplit, LeverRadius, Load, MeshDamping};
 use crate::dynamics::simulate::TvmsModel;
+use crate::signal::bands::Domain;
 use crate::signal::cwt::{Normalization, WaveletFamily};
 use crate::signal::envelope::EnvelopeKind;
 use crate::signal::spectrum::Window;
@@ -89,6 +90,7 @@ pub const TABLE: &[(&str, &[&str])] = &[
     (Normalization::PARAMETER, Normalization::NAMES),
     (ReliefShape::PARAMETER, ReliefShape::NAMES),
     (EnvelopeKind::PARAMETER, EnvelopeKind::NAMES),
+    (Domain::PARAMETER, Domain::NAMES),
 ];
 
 #[cfg(test)]

@@ -49,7 +49,7 @@ def test_the_kernel_table_lists_every_option():
     assert OPTIONS == _core.options()
     assert set(OPTIONS) == {"mesh_damping", "friction_split", "deadzone_on", "radius", "load", "tvms", "root_model",
                             "method", "gear", "measured_from", "window", "wavelet", "normalization", "shape",
-                            "kind"}
+                            "kind", "domain"}
     assert all(isinstance(names, tuple) and names and all(isinstance(n, str) for n in names) for names in OPTIONS.values())
 
 

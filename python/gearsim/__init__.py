@@ -19,7 +19,9 @@ from .dynamics import PairStiffnessCurve, Response, SpeedProfile, System, load, 
 from .errors import GearsimError
 from .features import Features
 from .signal import (
+    BandMetrics,
     Cepstrum,
+    FaultBands,
     Decomposition,
     Indicators,
     Kurtogram,
@@ -32,6 +34,7 @@ from .signal import (
     cepstrum,
     cwt,
     envelope_spectrum,
+    fault_bands,
     indicators,
     istransform,
     kurtogram,
@@ -119,6 +122,9 @@ __all__ = [
     "Spectrum",
     "kurtogram",
     "Kurtogram",
+    "fault_bands",
+    "FaultBands",
+    "BandMetrics",
     "analytic_signal",
     "tsa",
     "TimeSynchronousAverage",

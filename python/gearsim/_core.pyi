@@ -49,6 +49,8 @@ __all__ = [
     "simulate_many",
     "kurtogram",
     "kurtogram_cell",
+    "fault_bands",
+    "band_metrics",
     "check_design_torque",
     "check_torque",
     "relief_design_bounds",
@@ -427,3 +429,28 @@ def kurtogram(
 def kurtogram_cell(
     x: npt.NDArray[np.float64], levels: int, row: int, cell: int
 ) -> tuple[npt.NDArray[np.complex128], int, float]: ...  # values, decimation factor, input index of output 0
+def fault_bands(
+    rotation_frequency: float,
+    teeth_in: int,
+    teeth_out: int,
+    harmonics: Sequence[int],
+    sidebands: Sequence[int],
+    width: float | None,
+    domain: str,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    list[str],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+]: ...  # centres, lows, highs, labels, groups, harmonics, signed sidebands
+def band_metrics(
+    frequency: npt.NDArray[np.float64],
+    amplitude: npt.NDArray[np.float64],
+    low: npt.NDArray[np.float64],
+    high: npt.NDArray[np.float64],
+    window: str,
+    n: int,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], float]: ...

@@ -23,6 +23,9 @@ mod _core {
     // the fast kurtogram (docs/signal.md §15)
     #[pymodule_export]
     use super::signal::{kurtogram, kurtogram_cell};
+    // the fault bands of a mesh and their metrics (docs/signal.md §16)
+    #[pymodule_export]
+    use super::signal::{band_metrics, fault_bands};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]

@@ -2,7 +2,7 @@
 use super::errors::to_py;
 use super::runtime::{array2, interruptible, pool};
 use crate::error::GearError;
-use crate::signal::{Double, Precision, Single, analytic, cepstrum as cep, cwt as wavelet, envelope, indicators as ind, kurtosis, spectrum, tfr, tsa as sync};
+use crate::signal::{Double, Precision, Single, analytic, bands, cepstrum as cep, cwt as wavelet, envelope, indicators as ind, kurtosis, spectrum, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -387,4 +387,61 @@ pub fn kurtogram_cell<'py>(
     let (c, factor, offset) =
         py.detach(|| crate::signal::kurtogram::cell_envelope(&v, levels, row, cell)).map_err(|e| to_py(py, e))?;
     Ok((c.into_pyarray(py), factor, offset))
+}
+
+/// Fault bands of a mesh: (centres, lows, highs, labels, groups, harmonics, sideband indices).
+#[pyfunction]
+#[pyo3(signature = (rotation_frequency, teeth_in, teeth_out, harmonics, sidebands, width, domain))]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+pub fn fault_bands<'py>(
+    py: Python<'py>,
+    rotation_frequency: f64,
+    teeth_in: i64,
+    teeth_out: i64,
+    harmonics: Vec<i64>,
+    sidebands: Vec<i64>,
+    width: Option<f64>,
+    domain: &str,
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Vec<String>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+)> {
+    let d: bands::Domain = domain.parse().map_err(|e| to_py(py, e))?;
+    let b = bands::fault_bands(rotation_frequency, teeth_in, teeth_out, &harmonics, &sidebands, width, d).map_err(|e| to_py(py, e))?;
+    let col = |f: &dyn Fn(&bands::Band) -> f64| b.iter().map(f).collect::<Vec<f64>>().into_pyarray(py);
+    let int = |f: &dyn Fn(&bands::Band) -> i64| b.iter().map(f).collect::<Vec<i64>>().into_pyarray(py);
+    Ok((
+        col(&|b| b.centre),
+        col(&|b| b.low),
+        col(&|b| b.high),
+        b.iter().map(|b| b.label.clone()).collect(),
+        int(&|b| b.group as i64),
+        int(&|b| b.harmonic as i64),
+        int(&|b| b.sideband),
+    ))
+}
+
+/// Metrics of an amplitude spectrum taken with `window` over `n` samples in each band:
+/// (peak amplitudes, peak frequencies, band powers, total power).
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+pub fn band_metrics<'py>(
+    py: Python<'py>,
+    frequency: PyReadonlyArray1<'py, f64>,
+    amplitude: PyReadonlyArray1<'py, f64>,
+    low: PyReadonlyArray1<'py, f64>,
+    high: PyReadonlyArray1<'py, f64>,
+    window: &str,
+    n: usize,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, f64)> {
+    let w: spectrum::Window = window.parse().map_err(|e| to_py(py, e))?;
+    let bands: Vec<(f64, f64)> = low.as_array().iter().copied().zip(high.as_array().iter().copied()).collect();
+    let m = bands::band_metrics(frequency.as_slice()?, amplitude.as_slice()?, &bands, w.noise_bandwidth(n.max(1)))
+        .map_err(|e| to_py(py, e))?;
+    Ok((m.peak_amplitude.into_pyarray(py), m.peak_frequency.into_pyarray(py), m.power.into_pyarray(py), m.total_power))
 }

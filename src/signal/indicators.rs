@@ -3,6 +3,7 @@
 //! use the Pearson convention: 3 for Gaussian noise.
 
 use super::analytic::analytic_signal;
+use super::bands::sideband_centres;
 use super::tsa::{Orders, decompose, keep_bins, mesh_order, tsa};
 use super::{check_fs, check_signal};
 use crate::error::Result;
@@ -97,7 +98,14 @@ pub fn indicators(
     let band = keep_bins(rev, |k| k + half >= z && k <= z + half)?;
     let envelope: Vec<f64> = analytic_signal(&band)?.iter().map(|c| c.norm()).collect();
     let ser = if z < amps.len() && amps[z] > 0.0 {
-        (1..=6).filter(|&i| i < z && z + i < amps.len()).map(|i| amps[z - i] + amps[z + i]).sum::<f64>() / amps[z]
+        // the first six shaft-order sidebands of the mesh line (orders z - 6 .. z + 6)
+        sideband_centres(z as f64, 1.0, &[1, 2, 3, 4, 5, 6])
+            .into_iter()
+            .map(|(_, order)| order.round())
+            .filter(|&k| k > 0.0 && (k as usize) < amps.len())
+            .map(|k| amps[k as usize])
+            .sum::<f64>()
+            / amps[z]
     } else {
         f64::NAN
     };

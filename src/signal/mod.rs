@@ -1,8 +1,9 @@
 //! Signal processing for crack detection, independent of the gear model (any 1-D signal):
 //! spectra, the analytic signal, time-synchronous averaging, the residual and difference
 //! signals, the gear condition indicators, the envelope spectrum, spectral kurtosis and the
-//! cepstrum (docs/signal.md §2-5, §12-14).
+//! cepstrum, the fault bands (docs/signal.md §2-5, §12-16).
 pub mod analytic;
+pub mod bands;
 pub mod cepstrum;
 pub mod cwt;
 pub mod envelope;

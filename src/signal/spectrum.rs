@@ -35,6 +35,14 @@ impl Window {
             })
             .collect()
     }
+
+    /// Equivalent noise bandwidth of the length-n window in bins, n sum(w^2) / (sum w)^2: the
+    /// factor by which summing a spectrum's squared bins overcounts a line's power.
+    pub fn noise_bandwidth(&self, n: usize) -> f64 {
+        let w = self.coefficients(n);
+        let (s1, s2) = w.iter().fold((0.0, 0.0), |(a, b), v| (a + v, b + v * v));
+        n as f64 * s2 / (s1 * s1)
+    }
 }
 
 /// Frequencies (Hz) and amplitudes of the single-sided spectrum of `x`.

@@ -2,6 +2,7 @@
 //! (docs/signal.md §3-4; McFadden 1987; Lebold et al. 2000; MATLAB tsa, tsaregular, tsaresidual,
 //! tsadifference).
 
+use super::bands::sideband_centres;
 use super::{check_fs, check_signal};
 use crate::error::{GearError, Result};
 use realfft::RealFftPlanner;
@@ -149,11 +150,11 @@ pub fn decompose(x: &[f64], revolutions: usize, orders: Orders) -> Result<Decomp
     let mut h = 1;
     while h <= max_h && h * z * m < bins {
         regular[h * z * m] = true;
-        for j in 1..=orders.sidebands {
-            for k in [(h * z + j) * m, (h * z).saturating_sub(j) * m] {
-                if k > 0 && k < bins {
-                    sideband[k] = true;
-                }
+        let orders_removed: Vec<usize> = (1..=orders.sidebands).collect();
+        for (_, order) in sideband_centres((h * z) as f64, 1.0, &orders_removed) {
+            let k = order.round() as i64 * m as i64;
+            if k > 0 && (k as usize) < bins {
+                sideband[k as usize] = true;
             }
         }
         h += 1;

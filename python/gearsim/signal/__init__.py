@@ -1,6 +1,6 @@
 """Signal processing for crack detection: spectrum, analytic signal, time-synchronous
 average, regular/residual/difference signals, gear condition indicators, the SPWVD, CWT and
-S-transform, peak picking, the envelope spectrum, spectral kurtosis, the cepstrum and
+S-transform, peak picking, the fault bands of a mesh, the envelope spectrum, spectral kurtosis, the cepstrum and
 prewhitening, and the measurement chain (transfer path, noise) applied to a simulated signal.
 
 Works on any 1-D signal sampled at ``fs`` (Hz); the kernels run in Rust (``src/signal``) with
@@ -13,6 +13,7 @@ kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). See
 from __future__ import annotations
 
 from .wavelet import cwt
+from .bands import BandMetrics, FaultBands, fault_bands
 from .cepstral import Cepstrum, cepstrum, prewhiten
 from .envelope import SpectralKurtosis, envelope_spectrum, spectral_kurtosis
 from .condition import Indicators, indicators
@@ -27,4 +28,4 @@ __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", 
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
            "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure",
            "envelope_spectrum", "SpectralKurtosis", "spectral_kurtosis", "Cepstrum", "cepstrum", "prewhiten", "Kurtogram",
-           "KurtogramCell", "kurtogram"]
+           "KurtogramCell", "kurtogram", "FaultBands", "BandMetrics", "fault_bands"]
