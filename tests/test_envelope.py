@@ -34,7 +34,7 @@ def reference_envelope_spectrum(x, fs, band, kind, window):
 
 @pytest.mark.parametrize("n", [4000, 4001, 12345])
 @pytest.mark.parametrize("kind", ["squared", "plain"])
-@pytest.mark.parametrize("band", [None, (2150.3, 4870.9), (100.0, 9900.0)])
+@pytest.mark.parametrize("band", [None, (2150.3, 4870.9), (100.0, 9900.0), (0.0, 3000.0), (5000.0, 10000.0)])
 @pytest.mark.parametrize("window", ["hann", "rectangular"])
 def test_envelope_spectrum_against_scipy_band_pass_and_hilbert(n, kind, band, window):
     rng = np.random.default_rng(n)
@@ -59,11 +59,11 @@ def test_am_tone_reads_its_modulation():
     assert np.delete(plain.amplitude, [40]).max() < 1e-12
 
 
-BAND_RANGE = r"is out of range: \(f1, f2\) Hz with 0 < f1 < f2 < fs/2 = 10000.0 Hz and f2 - f1 >= 2 fs/N = 20 Hz \(N = 2000 samples\)$"
+BAND_RANGE = r"is out of range: \(f1, f2\) Hz with 0 <= f1 < f2 <= fs/2 = 10000.0 Hz and f2 - f1 >= 2 fs/N = 20 Hz \(N = 2000 samples\)$"
 
 
-@pytest.mark.parametrize("band, shown", [((0.0, 100.0), "(0.0, 100.0)"), ((-5, 100), "(-5.0, 100.0)"),
-                                         ((100.0, 10000.0), "(100.0, 10000.0)"), ((3000.0, 2000.0), "(3000.0, 2000.0)"),
+@pytest.mark.parametrize("band, shown", [((-0.5, 100.0), "(-0.5, 100.0)"), ((-5, 100), "(-5.0, 100.0)"),
+                                         ((100.0, 10000.5), "(100.0, 10000.5)"), ((3000.0, 2000.0), "(3000.0, 2000.0)"),
                                          ((100.0, 119.0), "(100.0, 119.0)"), ((np.nan, 200.0), "(nan, 200.0)"),
                                          ((100.0, np.inf), "(100.0, inf)")])
 def test_bad_band(band, shown):

@@ -18,13 +18,14 @@ options! {
     }
 }
 
-/// Checks a band (Hz) for a record of `n` samples at `fs`: inside (0, fs/2) and at least two
-/// bins wide, so that the mask keeps at least two lines and the envelope has a spectrum.
+/// Checks a band (Hz) for a record of `n` samples at `fs`: inside [0, fs/2] and at least two
+/// bins wide, so that the mask keeps at least two lines and the envelope has a spectrum. The
+/// edges are allowed, so a kurtogram cell touching 0 Hz or fs/2 can be passed as it is.
 pub fn check_band(band: (f64, f64), fs: f64, n: usize) -> Result<()> {
     let (f1, f2) = band;
     let nyquist = fs / 2.0;
     let min_width = 2.0 * fs / n as f64;
-    let ok = f1.is_finite() && f2.is_finite() && f1 > 0.0 && f2 < nyquist && f2 - f1 >= min_width;
+    let ok = f1.is_finite() && f2.is_finite() && f1 >= 0.0 && f2 <= nyquist && f2 - f1 >= min_width;
     if ok {
         return Ok(());
     }
@@ -32,7 +33,7 @@ pub fn check_band(band: (f64, f64), fs: f64, n: usize) -> Result<()> {
         "band",
         format!("({}, {})", real(f1), real(f2)),
         format!(
-            "(f1, f2) Hz with 0 < f1 < f2 < fs/2 = {} Hz and f2 - f1 >= 2 fs/N = {} Hz (N = {n} samples)",
+            "(f1, f2) Hz with 0 <= f1 < f2 <= fs/2 = {} Hz and f2 - f1 >= 2 fs/N = {} Hz (N = {n} samples)",
             real(nyquist),
             crate::error::general(min_width, 6)
         ),
@@ -55,9 +56,10 @@ pub fn band_analytic(x: &[f64], fs: f64, band: Option<(f64, f64)>) -> Result<Vec
     let df = fs / n as f64;
     for (k, v) in buf.iter_mut().enumerate() {
         let f = k as f64 * df;
-        // the band lies strictly inside (0, fs/2), so only positive bins can be kept
-        let keep = 2 * k < n && f >= f1 && f <= f2;
-        *v = if keep { *v * (2.0 / n as f64) } else { Complex64::new(0.0, 0.0) };
+        // the analytic signal doubles the positive bins and keeps 0 Hz and fs/2 as they are
+        let keep = 2 * k <= n && f >= f1 && f <= f2;
+        let gain = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
+        *v = if keep { *v * (gain / n as f64) } else { Complex64::new(0.0, 0.0) };
     }
     planner.plan_fft_inverse(n).process(&mut buf);
     Ok(buf)
@@ -103,10 +105,14 @@ mod tests {
     #[test]
     fn bands_outside_the_record_are_refused() {
         let x = am(1000);
-        for band in [(0.0, 100.0), (100.0, 10000.0), (3000.0, 2000.0), (100.0, 130.0), (f64::NAN, 200.0)] {
+        for band in [(-1.0, 100.0), (100.0, 10000.5), (3000.0, 2000.0), (100.0, 130.0), (f64::NAN, 200.0)] {
             let e = band_analytic(&x, 20000.0, Some(band)).unwrap_err().to_string();
             assert!(e.starts_with("band = (") && e.contains("fs/2 = 10000.0 Hz and f2 - f1 >= 2 fs/N = 40 Hz"), "{e}");
         }
         assert!(band_analytic(&x, 20000.0, Some((100.0, 140.0))).is_ok());
+        // the whole band [0, fs/2] is the analytic signal itself
+        let whole = band_analytic(&x, 20000.0, Some((0.0, 10000.0))).unwrap();
+        let z = super::super::analytic::analytic_signal(&x).unwrap();
+        assert!(whole.iter().zip(&z).all(|(a, b)| (a - b).norm() < 1e-12));
     }
 }

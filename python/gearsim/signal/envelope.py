@@ -53,7 +53,8 @@ def envelope_spectrum(x: np.ndarray, fs: float, *, band: tuple[float, float] | N
         Sampling frequency (Hz).
     band : (float, float), optional
         Demodulation band [f1, f2] (Hz, both kept): a brick-wall FFT mask with
-        0 < f1 < f2 < fs/2 and f2 - f1 at least two bins (2 fs/N). Default: the whole
+        0 <= f1 < f2 <= fs/2 and f2 - f1 at least two bins (2 fs/N); a kurtogram cell
+        (``Kurtogram.best``) can be passed as it is. Default: the whole
         record (the analytic signal of x).
     kind : {"squared", "plain"}
         Envelope |z|^2 (default: the squared envelope spectrum, SES) or |z|. For
