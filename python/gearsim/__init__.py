@@ -15,7 +15,19 @@ Examples
 from __future__ import annotations
 
 from ._core import __version__
-from .dynamics import PairStiffnessCurve, Response, SpeedProfile, System, load, simulate, simulate_many
+from .dynamics import (
+    Campbell,
+    Modes,
+    PairStiffnessCurve,
+    Response,
+    SpeedProfile,
+    System,
+    campbell,
+    load,
+    modes,
+    simulate,
+    simulate_many,
+)
 from .errors import GearsimError
 from .features import Features
 from .signal import (
@@ -113,6 +125,10 @@ __all__ = [
     "PairStiffnessCurve",
     "simulate",
     "simulate_many",
+    "modes",
+    "Modes",
+    "campbell",
+    "Campbell",
     "sweep",
     "open_sweep",
     "Features",

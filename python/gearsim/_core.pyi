@@ -47,6 +47,7 @@ __all__ = [
     "speed_time_at",
     "simulate",
     "simulate_many",
+    "linear_model",
     "kurtogram",
     "kurtogram_cell",
     "fault_bands",
@@ -417,6 +418,9 @@ def transmission_error_map(
     crack: _CrackLike | None = None,
     faults: Sequence[_FaultLike] = ...,
 ) -> dict[str, Any]: ...  # peak_to_peak, mean: (modifications, torques) arrays; warnings: list[str]
+def linear_model(
+    pinion: _GearLike, wheel: _GearLike, system: _SystemLike, mesh_stiffness: float | None = None
+) -> dict[str, Any]: ...  # mass, damping, mesh, coupling, bearing (8 x 8), mesh_direction, mesh_stiffness, mesh_damping
 def check_design_torque(torque: float) -> None: ...
 def relief_design_bounds(
     pinion: _GearLike, wheel: _GearLike, max_length: float | None, max_relief: float | None

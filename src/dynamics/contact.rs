@@ -5,7 +5,7 @@
 //! no separations and stays the code path for it, bit for bit.
 
 use super::model::{GearModel, MAX_ELEMENTS, MAX_PAIRS, MeshState, Mode, State};
-use super::params::{DeadZone, DynamicsParams, FrictionSplit, MeshDamping};
+use super::params::{DeadZone, DynamicsParams, FrictionSplit};
 use crate::error::{GearError, Result};
 use crate::stiffness::faults::{FaultSet, FaultSpec};
 use crate::stiffness::geometry::PairGeometry;
@@ -296,11 +296,7 @@ impl GearModel {
                 k_damped += ke[e];
             }
         }
-        let law = match p.mesh_damping {
-            MeshDamping::Proportional => self.damping_per_stiffness * k_damped,
-            MeshDamping::Constant => self.c_mesh,
-            MeshDamping::Sqrt => 2.0 * p.mesh_damping_ratio * (k_damped * self.equivalent_mass).sqrt(),
-        };
+        let law = self.mesh_damping(k_damped);
         let per_stiffness = if k_damped > 0.0 { law / k_damped } else { 0.0 };
         let mut n = [0.0; MAX_ELEMENTS];
         let mut force = 0.0;

@@ -5,6 +5,7 @@ pub mod batch;
 pub mod contact;
 pub mod curve;
 pub mod intervals;
+pub mod modal;
 pub mod model;
 pub mod notes;
 pub mod params;

@@ -148,6 +148,16 @@ impl GearModel {
         }
     }
 
+    /// Mesh damping c (N s/m) at mesh stiffness k (N/m) by the system's damping law.
+    #[inline(always)]
+    pub fn mesh_damping(&self, k: f64) -> f64 {
+        match self.p.mesh_damping {
+            MeshDamping::Proportional => self.damping_per_stiffness * k,
+            MeshDamping::Constant => self.c_mesh,
+            MeshDamping::Sqrt => 2.0 * self.p.mesh_damping_ratio * (k * self.equivalent_mass).sqrt(),
+        }
+    }
+
     /// Sets a varying nominal speed (None: constant `p.pinion_speed`).
     pub fn set_speed(&mut self, speed: Option<SpeedProfile>) {
         self.speed = speed;
@@ -299,11 +309,7 @@ impl GearModel {
                 (f - (z[5] - z[7]), mode.region != 0)
             }
         };
-        let damping = match p.mesh_damping {
-            MeshDamping::Proportional => self.damping_per_stiffness * stiffness,
-            MeshDamping::Constant => self.c_mesh,
-            MeshDamping::Sqrt => 2.0 * p.mesh_damping_ratio * (stiffness * self.equivalent_mass).sqrt(),
-        };
+        let damping = self.mesh_damping(stiffness);
         // no tooth touches where a fault leaves no pair carrying (a broken tooth)
         let in_contact = in_contact && (self.faults.is_none() || stiffness > 0.0);
         let gate = if in_contact || !p.contact_gated_damping { 1.0 } else { 0.0 };

@@ -4,7 +4,7 @@
 //! which cancels the kernel through an AtomicBool it polls once per step.
 use super::args::{PyCrack, PyFault, PyGear, PySystem};
 use super::errors::{chatter_error, solver_error, to_py};
-use super::runtime::{internal, interruptible, pool, rows};
+use super::runtime::{array2, internal, interruptible, pool, rows};
 use crate::dynamics::batch::{self, Case, CaseError, Decimation, MethodChoice, Outcome};
 use crate::dynamics::contact;
 use crate::dynamics::curve::StiffnessCurve;
@@ -382,4 +382,37 @@ pub fn check_system(
         Ok(warnings)
     };
     run().map_err(|e| to_py(py, e))
+}
+
+/// The model linearised with the teeth in contact (docs/dynamics.md §18): a dict of the 8 x 8
+/// mass, damping and stiffness matrices (mesh, couplings, bearings), the mesh direction g and
+/// the mesh stiffness and damping used.
+#[pyfunction]
+#[pyo3(signature = (pinion, wheel, system, mesh_stiffness=None))]
+pub fn linear_model<'py>(
+    py: Python<'py>,
+    pinion: PyGear,
+    wheel: PyGear,
+    system: PySystem,
+    mesh_stiffness: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (params, tvms) = system.params().map_err(|e| to_py(py, e))?;
+    let lin = py
+        .detach(|| -> Result<_, GearError> {
+            let model = kernel::build_model(pinion.spec(), wheel.spec(), params, tvms, None)?;
+            crate::dynamics::modal::linearise(&model, mesh_stiffness)
+        })
+        .map_err(|e| to_py(py, e))?;
+    let d = PyDict::new(py);
+    // nalgebra stores columns first; the matrices are symmetric, so rows read the same
+    let square = |m: &crate::dynamics::modal::Matrix8| array2(py, (8, 8), m.as_slice().to_vec());
+    d.set_item("mass", square(&lin.mass)?)?;
+    d.set_item("damping", square(&lin.damping)?)?;
+    d.set_item("mesh", square(&lin.mesh_stiffness_matrix)?)?;
+    d.set_item("coupling", square(&lin.coupling_stiffness)?)?;
+    d.set_item("bearing", square(&lin.bearing_stiffness)?)?;
+    d.set_item("mesh_direction", lin.mesh_direction.as_slice().to_vec().into_pyarray(py))?;
+    d.set_item("mesh_stiffness", lin.mesh_stiffness)?;
+    d.set_item("mesh_damping", lin.mesh_damping)?;
+    Ok(d)
 }

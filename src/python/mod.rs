@@ -30,6 +30,9 @@ mod _core {
     use super::runtime::{check_option, options};
     #[pymodule_export]
     use super::dynamics::{case_notes, check_case, check_speed, check_system, pair_stiffness_curve, simulate, simulate_many, speed_profile_at, speed_time_at};
+    // the linearised model for modes (docs/dynamics.md §18)
+    #[pymodule_export]
+    use super::dynamics::linear_model;
     #[pymodule_export]
     use super::stiffness::{check_crack, check_fault, check_gear, check_modification, check_tooth_errors, crack_geometry, gear_geometry, iso1328, iso6336, mesh_stiffness, pair_geometry, pair_stiffness, tooth_error_table};
 
