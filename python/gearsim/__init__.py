@@ -17,12 +17,14 @@ from __future__ import annotations
 from ._core import __version__
 from .dynamics import (
     Campbell,
+    FrequencyResponse,
     Modes,
     PairStiffnessCurve,
     Response,
     SpeedProfile,
     System,
     campbell,
+    frequency_response,
     load,
     modes,
     simulate,
@@ -129,6 +131,8 @@ __all__ = [
     "Modes",
     "campbell",
     "Campbell",
+    "frequency_response",
+    "FrequencyResponse",
     "sweep",
     "open_sweep",
     "Features",

@@ -1,11 +1,13 @@
 """The 8-DOF dynamic model: its parameters (:class:`System`), the stiffness curve it
 interpolates, :func:`simulate` and :func:`simulate_many`, the :class:`Response`, and the
-linearised model's :func:`modes` and :func:`campbell` diagram
+linearised model's :func:`modes` and :func:`campbell` diagram, and the
+:func:`frequency_response` by continuation in speed
 (Rust kernels in ``src/dynamics`` and ``src/ode``)."""
 
 from __future__ import annotations
 
 from .batch import simulate_many
+from .continuation import FrequencyResponse, frequency_response
 from .curve import PairStiffnessCurve
 from .intervals import ContactIntervals
 from .modal import Campbell, Modes, campbell, modes
@@ -15,4 +17,5 @@ from .speed import SpeedProfile
 from .system import System
 
 __all__ = ["System", "SpeedProfile", "PairStiffnessCurve", "simulate", "simulate_many", "Response", "ContactIntervals", "load",
-           "COORDINATES", "SIGNALS", "Modes", "modes", "Campbell", "campbell"]
+           "COORDINATES", "SIGNALS", "Modes", "modes", "Campbell", "campbell",
+           "FrequencyResponse", "frequency_response"]
