@@ -16,17 +16,21 @@ from __future__ import annotations
 
 from ._core import __version__
 from .dynamics import (
+    Bifurcation,
     Campbell,
     FrequencyResponse,
     Modes,
     PairStiffnessCurve,
+    PoincareSection,
     Response,
     SpeedProfile,
     System,
+    bifurcation,
     campbell,
     frequency_response,
     load,
     modes,
+    poincare,
     simulate,
     simulate_many,
 )
@@ -133,6 +137,10 @@ __all__ = [
     "Campbell",
     "frequency_response",
     "FrequencyResponse",
+    "poincare",
+    "PoincareSection",
+    "bifurcation",
+    "Bifurcation",
     "sweep",
     "open_sweep",
     "Features",
