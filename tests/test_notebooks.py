@@ -11,9 +11,10 @@ from nbclient import NotebookClient
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
 
 
-def test_the_four_notebooks_are_there():
+def test_the_notebooks_are_there():
     assert [p.name for p in NOTEBOOKS] == ["01_mesh_stiffness.ipynb", "02_dynamic_response.ipynb",
-                                           "03_crack_detection.ipynb", "04_real_gears.ipynb"]
+                                           "03_crack_detection.ipynb", "04_real_gears.ipynb",
+                                           "06_nonlinear_dynamics.ipynb"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
