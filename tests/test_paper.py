@@ -18,7 +18,7 @@ FIGURES = [
     "fig10_spectrum_vs_backlash.png", "fig11_cracked_response.png", "fig12_residual.png",
     "fig13_backlash_cracked.png", "fig14_backlash_zoom.png", "fig15_cwt.png", "fig16_spwvd.png",
     "fig17_stransform.png", "fig18_max_components.png", "fig19_indicators_vs_crack.png",
-    "fig20_backlash_real_teeth.png",
+    "fig20_backlash_real_teeth.png", "fig21_backlash_frequency_response.png",
 ]
 
 
@@ -53,7 +53,7 @@ def test_report_sets_each_claim_beside_its_figures(paper):
         assert f'id="{cid}"' in page
         for f in c["figures"]:
             assert f'src="{f}"' in page
-    assert "[11/11] report" in stdout  # progress is shown
+    assert "[12/12] report" in stdout  # progress is shown
 
 
 def test_mesh_line_and_harmonics(paper):
@@ -134,3 +134,15 @@ def test_backlash_matters_once_real_teeth_separate(paper):
     assert c["reproduced"] and all(m["contact_lost"])
     assert min(m["max_relative_change_vs_b0"][1:]) > 0.01
     assert m["max_relative_change_among_b_gt_0"] < 1e-5
+
+
+def test_backlash_changes_the_response_where_the_teeth_separate(paper):
+    # A transmission error larger than the static deflection separates the teeth near the mesh
+    # resonance: there, and only where all pairs leave contact, the sweeps up and down part;
+    # without backlash the model is linear and they coincide
+    c = paper[1]["backlash_changes_response_where_teeth_separate"]
+    m = c["measured"]
+    assert c["reproduced"] and m["branches_differ_at_rpm"] and not m["branches_differ_without_backlash_at_rpm"]
+    lost = dict(zip(m["rpm"], m["contact_loss_fraction_up"]))
+    assert all(lost[r] > 0 for r in m["branches_differ_at_rpm"])
+    assert any(f == 0 for f in m["contact_loss_fraction_up"]) and m["max_relative_change_vs_no_backlash"] > 0.01

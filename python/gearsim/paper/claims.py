@@ -58,6 +58,10 @@ class Claim:
     note: str = ""
 
 
+#: The stages of a run, as its progress messages count them.
+STAGES = 12
+
+
 @dataclass
 class _Run:
     out: Path
@@ -68,7 +72,7 @@ class _Run:
 
     def stage(self, text: str) -> None:
         self.step += 1
-        self.log(f"[{self.step}/11] {text}")
+        self.log(f"[{self.step}/{STAGES}] {text}")
 
     def save(self, fig: Any, name: str) -> str:
         import matplotlib.pyplot as plt

@@ -27,6 +27,7 @@ from .claims import (DETECTION_Q2, FIG4_Q2, FRICTION, LINE_OVER_FLOOR, MATERIAL,
                      _on_lines, _Run, harmonic_share, spectral_floor)
 
 if TYPE_CHECKING:
+    from ..dynamics.continuation import FrequencyResponse
     from ..dynamics.response import Response
     from ..dynamics.system import System
     from ..signal.timefrequency import TimeFrequency
@@ -332,3 +333,37 @@ def backlash_real_teeth(run: _Run, study: Study, grade: int, seed: int) -> None:
               "flank, and b > 0; among b > 0 the pairs open but never reach the back flanks, and the spectra "
               f"agree to {beyond:.1e}: the half gap matters only while back-flank contact happens.")))
 
+
+
+def backlash_frequency_response(run: _Run, gap: FrequencyResponse, no_gap: FrequencyResponse) -> None:
+    fig, (ax,) = _fig(height=4.0)
+    no_gap.plot(ax=ax)
+    gap.plot(ax=ax)
+    curves = [line for line in ax.lines if line.get_label().startswith("sweep")]
+    for line, label in zip(curves, ("b = 0, up", "b = 0, down", "b = 20 um, up", "b = 20 um, down")):
+        line.set_label(label)
+    ax.legend(fontsize="small")
+    ax.set_title("Beyond the paper: sweeps with and without backlash (2.5 um TE, zeta 0.02)", fontsize="medium")
+    name = run.save(ax.figure, "fig21_backlash_frequency_response.png")
+    assert gap.up is not None and gap.down is not None and no_gap.up is not None
+    apart = np.any(gap.contact_loss_fraction > 0, axis=0)
+    jumps = gap.jumps()
+    at = [j["rpm"] for j in jumps]
+    where = bool(jumps) and all(apart[list(gap.rpm).index(r)] for r in at)
+    change = np.abs(gap.up.dte_rms - no_gap.up.dte_rms) / no_gap.up.dte_rms
+    run.claims.append(Claim(
+        "backlash_changes_response_where_teeth_separate", [name],
+        "(Beyond the paper) Backlash changes the response where the teeth separate: with a transmission error "
+        "larger than the static deflection and light damping, all pairs leave contact over part of each mesh period "
+        "near the mesh resonance, and there the response has two branches, the up and down sweeps part; without "
+        "backlash the back flanks catch the teeth at once, the model stays linear and the sweeps coincide "
+        "(docs/dynamics.md §19).",
+        {"rpm": gap.rpm, "contact_loss_fraction_up": gap.up.contact_loss_fraction,
+         "dte_rms_up_m": gap.up.dte_rms, "dte_rms_down_m": gap.down.dte_rms,
+         "dte_rms_without_backlash_m": no_gap.up.dte_rms, "branches_differ_at_rpm": at,
+         "branches_differ_without_backlash_at_rpm": [j["rpm"] for j in no_gap.jumps()],
+         "max_relative_change_vs_no_backlash": float(change.max())},
+        reproduced=bool(where and not no_gap.jumps()),
+        note=("The paper's operating point never separates the teeth (Figs. 10, 13-14), so backlash does not enter; "
+              "this sweep goes where it does. Contact loss here is the mesh-level share of samples with |u| <= b; "
+              "single pairs open and close at every speed of the sweep.")))

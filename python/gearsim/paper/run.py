@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from .. import studies
+from ..dynamics.continuation import frequency_response
 from ..dynamics.system import System
 from ..errors import ValidityWarning
 from ..signal.wavelet import cwt
@@ -71,7 +72,7 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
     >>> out = pathlib.Path(tempfile.mkdtemp())
     >>> summary = reproduce(out, quick=True, log=lambda message: None)
     >>> len(summary["claims"]), (out / "report.html").exists(), (out / "fig18_max_components.png").exists()
-    (14, True, True)
+    (15, True, True)
     """
     try:
         import matplotlib
@@ -148,6 +149,13 @@ def reproduce(out: Path, *, quick: bool = False, log: Callable[[str], None] = pr
         back_real = studies.backlash(studies.BACKLASH_VALUES, signal="y_p_acc",
                                      **{**common, "system": System.paper(pair=real)})
     figs.backlash_real_teeth(run, back_real, grade, seed)
+
+    run.stage("Beyond the paper: backlash where the teeth separate (frequency response)")
+    grid = np.linspace(22000.0, 38000.0, 17 if quick else 65)
+    excited = System.paper(mesh_damping_ratio=0.02, transmission_error=((2.5e-6, 1, 0.0),))
+    sweeps = [frequency_response(excited.replace(backlash=b), grid, direction="both", progress=False)
+              for b in (20e-6, 0.0)]
+    figs.backlash_frequency_response(run, *sweeps)
 
     run.stage("report")
     summary = {
