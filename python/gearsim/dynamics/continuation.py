@@ -14,7 +14,7 @@ import numpy as np
 from .. import _progress
 from .. import _validate as v
 from ..errors import ParameterError, ParameterTypeError
-from .modal import modes
+from .modal import lever_radii, modes
 from .response import _STATES
 from .simulation import simulate
 from .system import System
@@ -183,8 +183,7 @@ def _forcing_period(system: System, crack: Any, faults: Sequence[Any]) -> int:
 def _branch(system: System, grid: np.ndarray, direction: str, settle: float | None, turns_given: int | None,
             record: int, spm: int, crack: Any, faults: tuple[Any, ...], period: int, bar: Any) -> FrequencyResponse:
     z1 = system.pair.pinion.teeth
-    lever = system.pair.pinion.base_radius if system.radius == "base" else system.pair.pinion.pitch_radius
-    static_force = system.motor_torque / lever
+    static_force = system.motor_torque / lever_radii(system)[0]
     speeds = grid if direction == "up" else grid[::-1]
     rows: list[tuple[float, ...]] = []
     settled = []
@@ -269,9 +268,7 @@ def frequency_response(system: System, rpm: Any, *, direction: str = "up", settl
     settle = None
     turns = None if settle_revolutions is None else v.integer("settle_revolutions", settle_revolutions, 1)
     if turns is None:
-        lam = modes(system).eigenvalues
-        decay = -lam.real[np.abs(lam) > 1e-6 * np.abs(lam).max()]
-        settle = 10.0 / float(decay[decay > 0].min())
+        settle = modes(system).settling_time
     period = _forcing_period(system, crack, faults)
     z1 = system.pair.pinion.teeth
     record = math.lcm(z1, system.pair.wheel.teeth) // z1 if record_revolutions is None else \

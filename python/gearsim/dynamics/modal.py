@@ -17,7 +17,7 @@ from .system import System
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["Modes", "modes", "Campbell", "campbell", "DOFS"]
+__all__ = ["Modes", "modes", "Campbell", "campbell", "DOFS", "lever_radii"]
 
 #: The degrees of freedom, in the order of the shapes' rows (angles in rad, positions in m).
 DOFS = ("phi_m", "phi_p", "phi_g", "phi_l", "x_p", "y_p", "x_g", "y_g")
@@ -93,6 +93,14 @@ class Modes:
         return "\n".join(rows)
 
     @property
+    def settling_time(self) -> float:
+        """Ten time constants of the slowest-decaying elastic mode (s): a transient then decays
+        to e^-10 = 4.5e-5 of itself (24.5 ms for the paper pair)."""
+        lam = self.eigenvalues[self.owner > 0]
+        decay = -lam.real
+        return 10.0 / float(decay[decay > 0].min())
+
+    @property
     def mesh_mode(self) -> int:
         """Index of the mode with the largest mesh strain-energy share."""
         return int(np.argmax(self.mesh_energy))
@@ -139,6 +147,13 @@ class Modes:
         ax.set_ylabel("shape (normalised per mode)")
         ax.legend(fontsize="small", ncol=2)
         return ax
+
+
+def lever_radii(system: System) -> tuple[float, float]:
+    """The lever radii (m) of the mesh force on the pinion and the wheel that the kernel uses:
+    the base radii, or the pitch radii with ``radius="pitch"``."""
+    g = _core.linear_model(system.pair.pinion, system.pair.wheel, system, 1.0)["mesh_direction"]
+    return float(g[1]), float(-g[2])
 
 
 def _mesh_stiffness(value: Any) -> float | None:

@@ -14,6 +14,7 @@ from .. import _validate as v
 from ..errors import ParameterError, ParameterTypeError
 from .batch import simulate_many
 from .response import _STATES, Response
+from .modal import lever_radii
 from .simulation import simulate
 from .system import System
 
@@ -25,7 +26,7 @@ __all__ = ["PoincareSection", "poincare", "Bifurcation", "bifurcation"]
 _MODES = ("independent", "sweep")
 
 
-def _period(period: Any, teeth: int) -> int:
+def section_period(period: Any, teeth: int) -> int:
     """The section's period in mesh periods: "mesh" (1), "revolution" (Z1) or a count."""
     if period == "mesh":
         return 1
@@ -37,10 +38,7 @@ def _period(period: Any, teeth: int) -> int:
 
 
 def _dte_rate(r: Response) -> np.ndarray:
-    pin, wh = r.system.pair.pinion, r.system.pair.wheel
-    radial = r.system.radius == "base"
-    rp = pin.base_radius if radial else pin.pitch_radius
-    rg = wh.base_radius if radial else wh.pitch_radius
+    rp, rg = lever_radii(r.system)
     rate: np.ndarray = rp * r.theta_p_vel - rg * r.theta_g_vel - r.y_p_vel + r.y_g_vel
     return rate
 
@@ -120,7 +118,7 @@ def poincare(response: Response, period: int | str = "mesh") -> PoincareSection:
         raise ParameterTypeError(f"response must be a gearsim.Response, got {type(response).__name__}")
     if getattr(response, "speed", None) is not None:
         raise ParameterError("response is out of range: a constant-speed record (a speed profile has no fixed period)")
-    n = _period(period, response.system.pair.pinion.teeth)
+    n = section_period(period, response.system.pair.pinion.teeth)
     fm = response.system.pair.mesh_frequency(response.system.pinion_speed * 60.0 / (2 * math.pi))
     per = response.fs / (fm / n)
     step = round(per)
@@ -230,7 +228,7 @@ def bifurcation(system: System, parameter: str, values: Any, *, period: int | st
     vals = np.asarray(values, dtype=float) if not isinstance(values, (str, bytes)) else np.array([])
     if vals.ndim != 1 or vals.size < 1 or not np.all(np.isfinite(vals)):
         raise ParameterError(f"values = {values!r} is out of range: a 1-D array of at least one finite value")
-    n = _period(period, system.pair.pinion.teeth)
+    n = section_period(period, system.pair.pinion.teeth)
     n_settle, n_record = v.integer("settle", settle, 1), v.integer("record", record, 1)
     spm = v.integer("samples_per_mesh", samples_per_mesh, 4)
     systems = [system.replace(**{parameter: float(x)}) for x in vals]

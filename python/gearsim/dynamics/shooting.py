@@ -14,6 +14,8 @@ from .. import _validate as v
 from ..errors import ParameterError, ParameterTypeError, SolverError
 from .batch import simulate_many
 from .response import _STATES, Response
+from .modal import lever_radii, modes
+from .section import section_period
 from .simulation import simulate
 from .system import System
 
@@ -78,10 +80,7 @@ class _Coordinates:
     positions, their rates; the rigid angle and rate (mass-weighted) set to 0."""
 
     def __init__(self, system: System, fm: float) -> None:
-        radial = system.radius == "base"
-        pin, wh = system.pair.pinion, system.pair.wheel
-        rp = pin.base_radius if radial else pin.pitch_radius
-        rg = wh.base_radius if radial else wh.pitch_radius
+        rp, rg = lever_radii(system)
         inertia = np.array([system.motor_inertia, system.pinion_inertia, system.wheel_inertia, system.load_inertia])
         rigid = np.array([1.0, 1.0, rp / rg, rp / rg])
         rows = np.array([[1.0, -1.0, 0.0, 0.0], [0.0, rp, -rg, 0.0], [0.0, 0.0, 1.0, -1.0], rigid * inertia])
@@ -156,15 +155,7 @@ def periodic_orbit(system: System, *, rpm: float | None = None, period: int | st
         raise ParameterTypeError(f"system must be a gearsim.System, got {type(system).__name__}")
     if rpm is not None:
         system = system.replace(pinion_rpm=v.positive("rpm", rpm, "rev/min"))
-    z1 = system.pair.pinion.teeth
-    if period == "mesh":
-        n = 1
-    elif period == "revolution":
-        n = z1
-    elif isinstance(period, str):
-        raise ParameterError(f"period = {period!r} is out of range: \"mesh\", \"revolution\" or a number of mesh periods >= 1")
-    else:
-        n = v.integer("period", period, 1)
+    n = section_period(period, system.pair.pinion.teeth)
     tolerance = v.positive("tol", tol, "um, scaled")
     steps = v.integer("max_iterations", max_iterations, 1)
     fm = system.pair.mesh_frequency(system.pinion_speed * 60.0 / (2 * math.pi))
@@ -174,11 +165,7 @@ def periodic_orbit(system: System, *, rpm: float | None = None, period: int | st
     extra = {"crack": crack, "faults": tuple(faults)}
     coords = _Coordinates(system, fm)
     if initial is None:
-        from .modal import modes
-
-        lam = modes(system).eigenvalues
-        decay = -lam.real[np.abs(lam) > 1e-6 * np.abs(lam).max()]
-        settle = math.ceil(10.0 / float(decay[decay > 0].min()) * fm / n) * n / fm
+        settle = math.ceil(modes(system).settling_time * fm / n) * n / fm
         start = simulate(system, duration=duration, fs=fs, transient=settle, rtol=rtol, outputs=_STATES, **extra)
         z0 = start.states[-1]
     else:
