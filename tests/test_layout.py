@@ -28,9 +28,12 @@ LAYERS = {
     "stiffness": 1, "signal": 1,
     "dynamics": 2, "timefrequency": 2,
     "features": 3, "config": 3, "plot": 3,
-    "studies": 4, "sweep": 4,
-    "datasets": 5, "paper": 5,
-    "cli": 6, "__init__": 7, "__main__": 7,
+    "sweep": 4,
+    "datasets": 5,
+    # the studies run sweeps and reuse the data sets' condition draws; the paper runs studies
+    "studies": 6,
+    "paper": 7,
+    "cli": 8, "__init__": 9, "__main__": 9,
 }
 
 

@@ -26,14 +26,14 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from . import _validate as v
-from .stiffness.crack import Crack
-from .dynamics.batch import simulate_many
-from .dynamics.response import SIGNALS, Response
-from .errors import ParameterError, ParameterTypeError
-from .signal.condition import Indicators, indicators
-from .signal.spectral import spectrum
-from .dynamics.system import System
+from .. import _validate as v
+from ..stiffness.crack import Crack
+from ..dynamics.batch import simulate_many
+from ..dynamics.response import SIGNALS, Response
+from ..errors import ParameterError, ParameterTypeError
+from ..signal.condition import Indicators, indicators
+from ..signal.spectral import spectrum
+from ..dynamics.system import System
 
 if TYPE_CHECKING:
     import matplotlib.axes
@@ -138,7 +138,7 @@ class Study:
     def plot(self, ax: matplotlib.axes.Axes | None = None, *, fmax: float | None = None,
              fmin: float = 0.0) -> matplotlib.axes.Axes:
         """Waterfall of the spectra against the parameter (see :func:`gearsim.plot.plot_waterfall`)."""
-        from .plot import plot_waterfall
+        from ..plot import plot_waterfall
 
         return plot_waterfall(self, ax=ax, fmin=fmin, fmax=fmax)
 
