@@ -1,7 +1,7 @@
 """Signal processing for crack detection: spectrum, analytic signal, time-synchronous
 average, regular/residual/difference signals, gear condition indicators, the SPWVD, CWT and
-S-transform, peak picking, the envelope spectrum, spectral kurtosis, the cepstrum and
-prewhitening, and the measurement chain (transfer path, noise) applied to a simulated signal.
+S-transform, the shock contrast of a time-frequency map, peak picking, the envelope spectrum, spectral kurtosis, the cepstrum and
+prewhitening, NA4 over a history, ROC statistics of a detection score, and the measurement chain (transfer path, noise) applied to a simulated signal.
 
 Works on any 1-D signal sampled at ``fs`` (Hz); the kernels run in Rust (``src/signal``) with
 the GIL released. Definitions follow Lebold et al. (2000) and the MATLAB Predictive
@@ -15,9 +15,11 @@ from __future__ import annotations
 from .wavelet import cwt
 from .cepstral import Cepstrum, cepstrum, prewhiten
 from .envelope import SpectralKurtosis, envelope_spectrum, spectral_kurtosis
-from .condition import Indicators, indicators
+from .condition import Indicators, indicators, na4_history, tsa_residual
+from .contrast import shock_contrast
 from .filterbank import Kurtogram, KurtogramCell, kurtogram
 from .measurement import band_energies, measure, transfer_path
+from .discrimination import ROC, roc
 from .peaks import MaxComponent, max_component, peak_times, shock_times
 from .spectral import Spectrum, analytic_signal, spectrum
 from .timefrequency import TimeFrequency, istransform, spwvd, stransform
@@ -27,4 +29,4 @@ __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", 
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
            "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure",
            "envelope_spectrum", "SpectralKurtosis", "spectral_kurtosis", "Cepstrum", "cepstrum", "prewhiten", "Kurtogram",
-           "KurtogramCell", "kurtogram"]
+           "KurtogramCell", "kurtogram", "na4_history", "tsa_residual", "shock_contrast", "ROC", "roc"]
