@@ -17,7 +17,7 @@ from .features import Features
 from .stiffness.tooth_errors import ToothErrors
 from .sweep import sweep
 
-__all__ = ["crack_severity", "fault_kinds"]
+__all__ = ["crack_severity", "fault_kinds", "to_frame"]
 
 
 def _range(name: str, value: Sequence[float] | float, unit: str, lo: float = 0.0) -> tuple[float, float]:
@@ -481,3 +481,68 @@ def fault_kinds(
     if grades is not None:
         ds.attrs["iso_grade"] = list(grades)
     return ds
+
+
+#: Data variables of a data set that are not features: the record itself and facts of the
+#: simulation that no accelerometer measures (which integrator ran, whether the teeth separated).
+NOT_FEATURES = ("signal", "solver", "contact_lost", "back_contact")
+
+
+def to_frame(ds: Any) -> tuple[Any, Any]:
+    """A data set as the feature table a classifier takes and the table of its labels.
+
+    Every feature variable (one column per scalar feature; ``band_energy``, ``line_amplitude``
+    and ``mesh_harmonic_amplitude`` one column per band, line or harmonic, e.g.
+    ``band_energy[2]``) goes into the features; no coordinate does, so no label
+    (``severity``, ``crack_depth``, ``cracked``, ``kind``, ``label``, ``faulty``, ``tooth``,
+    the fault sizes), no drawn condition and no ``case_key`` leaks into them, and neither do
+    :data:`NOT_FEATURES` (``signal``, ``solver``, ``contact_lost``, ``back_contact``).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`crack_severity`, :func:`fault_kinds`, :func:`gearsim.sweep` or
+        :func:`gearsim.open_sweep`.
+
+    Returns
+    -------
+    features : pandas.DataFrame
+        Float columns, indexed by ``case``.
+    labels : pandas.DataFrame
+        Every coordinate along ``case`` (labels and drawn conditions), same index.
+
+    Raises
+    ------
+    gearsim.errors.ParameterTypeError, ParameterError
+        Not a Dataset, no ``case`` dimension, no feature variable.
+
+    Examples
+    --------
+    >>> import gearsim
+    >>> ds = gearsim.datasets.crack_severity(4, seed=1, depths=(0.0, 1e-3), pinion_rpm=(2400, 3000), duration=0.03,
+    ...                                      features=gearsim.Features(indicators=("rms", "fm4")), progress=False)
+    >>> X, y = gearsim.datasets.to_frame(ds)
+    >>> list(X.columns), y["severity"].tolist() == ds.severity.values.tolist()
+    (['rms', 'fm4'], True)
+    """
+    import pandas as pd
+
+    if not all(hasattr(ds, a) for a in ("data_vars", "coords", "sizes")):
+        raise ParameterTypeError(f"ds must be an xarray.Dataset of a gearsim data set or sweep, got {type(ds).__name__}")
+    if "case" not in ds.sizes:
+        raise ParameterError(f"ds has dimensions {tuple(ds.sizes)}: a data set along 'case'")
+    index = pd.Index(ds["case"].values, name="case")
+    columns: dict[str, np.ndarray] = {}
+    for name, var in ds.data_vars.items():
+        if name in NOT_FEATURES or var.dims[:1] != ("case",) or var.dtype.kind not in "fiub":
+            continue
+        values = np.asarray(var.values, dtype=float)
+        if values.ndim == 1:
+            columns[str(name)] = values
+        elif values.ndim == 2:
+            for k in range(values.shape[1]):
+                columns[f"{name}[{k}]"] = values[:, k]
+    if not columns:
+        raise ParameterError("ds holds no feature variable along 'case' (was it built with features=Features(...)?)")
+    labels = {str(n): c.values for n, c in ds.coords.items() if c.dims == ("case",) and n != "case"}
+    return pd.DataFrame(columns, index=index), pd.DataFrame(labels, index=index)

@@ -25,14 +25,17 @@ from ..sweep import sweep
 from . import _detection_features as tf
 from ._detection_result import ORIENTATION, Detection
 
-__all__ = ["detection", "Detection", "FEATURES", "ORIENTATION", "DEPTHS"]
+__all__ = ["detection", "Detection", "FEATURES", "ORIENTATION", "DEPTHS", "TORQUE_SCALE"]
 
 #: Every feature the benchmark can score: the indicators of :class:`gearsim.Indicators`, the
 #: kurtogram's largest kurtosis, the squared-envelope lines at shaft orders 1-3, and the shock
 #: contrast of the CWT, S-transform and SPWVD maps of the residual.
 FEATURES = tuple(INDICATORS) + tf.NAMES
-#: Default crack depths (m, along the crack from the root of pinion tooth 0).
-DEPTHS = (0.25e-3, 0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3, 3.0e-3)
+#: Default crack depths (m, along the crack from the root of pinion tooth 0): up to 4 mm of the
+#: 5.16 mm a 45 deg crack may run on the paper's pinion before it crosses the tooth.
+DEPTHS = (0.5e-3, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3)
+#: Default motor torque, as multiples of the base system's (50-150 N m on the paper's 20 N m).
+TORQUE_SCALE = (2.5, 7.5)
 #: spawn_key roles of ``numpy.random.SeedSequence(seed, spawn_key=(role, index, ...))``.
 ROLES = {"conditions": 0, "healthy": 1, "control": 2, "cracked": 3}
 
@@ -84,7 +87,7 @@ def _record(case: dict[str, Any], hunting: int, duration: float, transient: floa
 def detection(
     depths: Sequence[float] = DEPTHS,
     *,
-    n_per_class: int = 50,
+    n_per_class: int = 30,
     seed: int = 0,
     duration: float = 0.1,
     noise_level: Sequence[float] | float = (0.05, 0.2),
@@ -149,8 +152,12 @@ def detection(
     features : sequence of str, optional
         Names from :data:`FEATURES`; default all of them.
     motor_torque, friction, transfer_damping : (low, high), float or None
-        Ranges of the motor torque (N m; default 0.5-1.5 times the base system's), the
-        friction coefficient and the transfer-path damping ratio (dimensionless).
+        Ranges of the motor torque (N m), the friction coefficient and the transfer-path
+        damping ratio (dimensionless). The torque defaults to 2.5-7.5 times the base system's,
+        50-150 N m on the paper's pair: tangential loads of 100-300 N per mm of face width,
+        those of an industrial ground gear pair of this size. At the paper's 20 N m (40 N/mm)
+        grade-6 pitch deviations exceed the mesh deflection, the teeth separate every
+        revolution and that impact, not the crack, rules every indicator (docs/detection.md §6).
     transient : float
         Settling time dropped before each record (s, >= 0); 0.1 s lets the start-up
         vibration of the paper's system decay (docs/detection.md §2).
@@ -198,6 +205,8 @@ def detection(
     base = _base(base_system, grades)
     with v.named({"pinion_rpm": "speed"}):
         ranges = _ranges(base, motor_torque, speed, friction, noise_level, transfer_frequency, transfer_damping)
+    if motor_torque is None:
+        ranges["motor_torque"] = (TORQUE_SCALE[0] * base.motor_torque, TORQUE_SCALE[1] * base.motor_torque)
     if ranges["pinion_rpm"][0] <= 0:
         raise ParameterError(f"speed = {speed!r} is out of range: pinion speeds > 0 (rev/min)")
     if ranges["transfer_frequency"][1] >= fs / 2 or ranges["transfer_frequency"][0] <= 0:
