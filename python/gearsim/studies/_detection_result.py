@@ -59,7 +59,7 @@ class Detection:
     --------
     >>> import gearsim
     >>> d = gearsim.studies.detection([1e-3, 2e-3], n_per_class=4, duration=0.02, transient=0.02,
-    ...                               speed=2400.0, features=["fm4"], progress=False)
+    ...                               speed=2400.0, errors_grade=None, features=["fm4"], progress=False)
     >>> d.cracked.shape, d.roc("fm4", 2e-3).auc
     ((2, 4, 1), 1.0)
     """

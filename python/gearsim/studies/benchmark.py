@@ -184,8 +184,8 @@ def detection(
     --------
     >>> import gearsim
     >>> d = gearsim.studies.detection([2e-3], n_per_class=4, duration=0.02, transient=0.02, speed=2400.0,
-    ...                               features=["fm4", "rms"], progress=False)
-    >>> d.auc()["fm4"][2e-3]   # four healthy and four 2 mm cracks at 2400 rev/min: all apart
+    ...                               errors_grade=None, features=["fm4", "rms"], progress=False)
+    >>> d.auc()["fm4"][2e-3]   # four healthy and four 2 mm cracks, ideal teeth at 2400 rev/min: all apart
     1.0
     >>> sorted(d.minimum_detectable(0.9))
     ['fm4', 'rms']
