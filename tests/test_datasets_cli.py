@@ -15,7 +15,8 @@ from gearsim.errors import ParameterError, ParameterTypeError
 # about it (tested in test_real_gears_inputs.py) is expected here
 pytestmark = pytest.mark.filterwarnings("ignore:backlash = 0.0 with pitch deviations:gearsim.errors.ValidityWarning")
 
-SMALL = dict(depths=(0.0, 1e-3, 2e-3), pinion_rpm=(2400.0, 3000.0), duration=0.03,
+# grade 6 and point samples, so the records are rebuilt below with simulate's defaults
+SMALL = dict(depths=(0.0, 1e-3, 2e-3), pinion_rpm=(2400.0, 3000.0), duration=0.03, iso_grade=6, output="points",
              features=gearsim.Features(indicators=("rms", "fm4")))
 
 
@@ -30,14 +31,14 @@ def test_crack_severity_schema_labels_and_ranges(dataset):
     assert np.bincount(ds.severity.values).tolist() == [3, 2, 2]  # balanced classes
     assert np.array_equal(ds.crack_depth.values, np.array([0.0, 1e-3, 2e-3])[ds.severity.values])
     assert np.array_equal(ds.cracked.values, ds.severity.values > 0)
-    for name, (lo, hi) in {"motor_torque": (10, 30), "pinion_rpm": (2400, 3000), "friction_coefficient": (0, 0.08),
+    for name, (lo, hi) in {"motor_torque": (50, 150), "pinion_rpm": (2400, 3000), "friction_coefficient": (0, 0.08),
                            "noise_level": (0, 0.3), "transfer_frequency": (2500, 6000),
                            "transfer_damping": (0.02, 0.1)}.items():
         values = ds[name].values
         assert np.all((lo <= values) & (values <= hi)) and len(set(values.tolist())) == 7, name
     assert {"rms", "fm4", "solver", "contact_lost", "noise_seed", "iso_grade", "error_seed"} <= set(ds.variables)
     assert ds.attrs["seed"] == 3 and ds.attrs["depths"] == [0.0, 1e-3, 2e-3] and ds.attrs["iso_grade"] == [6, 6]
-    # every case its own gear pair: grade 6 by default, one error seed per case
+    # every case its own gear pair: grade 6 as asked, one error seed per case
     assert ds.iso_grade.values.tolist() == [6] * 7 and len(set(ds.error_seed.values.tolist())) == 7
     # a record is the measured signal of its case: its gears' errors, transfer path and seeded noise
     i = 4
@@ -127,12 +128,13 @@ def test_sweep_command_through_the_console_script(tmp_path):
     assert out.returncode == 2 and "'frictoin' is not a sweep parameter" in out.stderr
 
 
-TINY = {"depths": (0.0, 1e-3), "pinion_rpm": (2400.0, 3000.0), "duration": 0.03,
-        "features": gearsim.Features(indicators=("rms",)), "progress": False}
+# the paper's load and point samples (the defaults of before), so the teeth separate at grade 6
+TINY = {"depths": (0.0, 1e-3), "pinion_rpm": (2400.0, 3000.0), "duration": 0.03, "motor_torque": (10.0, 30.0),
+        "output": "points", "features": gearsim.Features(indicators=("rms",)), "progress": False}
 
 
 def test_iso_grade_none_is_the_data_set_of_ideal_gears():
-    real = gearsim.datasets.crack_severity(4, seed=5, **TINY)
+    real = gearsim.datasets.crack_severity(4, seed=5, iso_grade=6, **TINY)
     ideal = gearsim.datasets.crack_severity(4, seed=5, iso_grade=None, **TINY)
     # the errors are drawn after every other condition: those are the same with or without
     for name in ("severity", "motor_torque", "pinion_rpm", "friction_coefficient", "noise_seed", "transfer_frequency"):

@@ -195,3 +195,24 @@ def test_to_frame_bad_input():
         gearsim.datasets.to_frame(xr.Dataset({"x": ("time", [1.0, 2.0])}))
     with pytest.raises(ParameterError, match="ds holds no feature variable"):
         gearsim.datasets.to_frame(xr.Dataset({"signal": (("case", "time"), np.zeros((2, 3)))}))
+
+
+def test_crack_severity_defaults_give_separable_classes():
+    # A random forest on the default indicators, 4-fold stratified cross-validation, 40 cases
+    # (seed 0). Measured: 0.95 on cracked vs healthy (always "cracked": 0.80) and 0.78 on the
+    # five classes (chance 0.20); at the default 64 cases 0.95-0.97 and 0.61-0.80 over seeds
+    # 0-2. The bounds are the measured values less 3 binomial SDs of an accuracy over 40
+    # predictions, sqrt(p (1 - p) / 40): 0.034 and 0.066.
+    from sklearn.ensemble import RandomForestClassifier
+    from sklearn.model_selection import StratifiedKFold, cross_val_score
+
+    ds = gearsim.datasets.crack_severity(40, seed=0, keep_signals=False, progress=False)
+    X, y = gearsim.datasets.to_frame(ds)
+    assert list(X.columns) == list(gearsim.features.INDICATORS)
+
+    def score(label):
+        cv = StratifiedKFold(4, shuffle=True, random_state=0)
+        return cross_val_score(RandomForestClassifier(100, random_state=0), X, y[label], cv=cv).mean()
+
+    assert score("cracked") >= 0.95 - 3 * math.sqrt(0.95 * 0.05 / 40)
+    assert score("severity") >= 0.78 - 3 * math.sqrt(0.78 * 0.22 / 40)

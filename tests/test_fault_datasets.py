@@ -109,18 +109,19 @@ def test_a_subset_of_classes_and_a_larger_pair():
 def test_crack_severity_draws_the_torque_about_the_base_system_s():
     base = gearsim.System.paper(motor_torque=60.0)
     ds = gearsim.datasets.crack_severity(4, seed=1, depths=(0.0, 1e-3), base_system=base, keep_signals=False, **QUICK)
-    assert np.all((30.0 <= ds.motor_torque.values) & (ds.motor_torque.values <= 90.0))
-    # the paper's 20 N m gives the 10-30 N m of before, draw for draw; a given range is used as it is
+    # 2.5 to 7.5 times the base system's torque (datasets.LOADED_TORQUE_SCALE)
+    assert np.all((150.0 <= ds.motor_torque.values) & (ds.motor_torque.values <= 450.0))
+    # the paper's 20 N m gives 50-150 N m, draw for draw as that range given; a given range is used as it is
     paper = gearsim.datasets.crack_severity(4, seed=1, depths=(0.0, 1e-3), keep_signals=False, **QUICK)
-    given = gearsim.datasets.crack_severity(4, seed=1, depths=(0.0, 1e-3), motor_torque=(10.0, 30.0),
+    given = gearsim.datasets.crack_severity(4, seed=1, depths=(0.0, 1e-3), motor_torque=(50.0, 150.0),
                                             keep_signals=False, **QUICK)
     assert np.array_equal(paper.motor_torque.values, given.motor_torque.values)
     np.testing.assert_allclose(ds.motor_torque.values, paper.motor_torque.values * 3, rtol=1e-14)
 
 
 def test_crack_severity_output_measured():
-    kw = dict(depths=(1e-3,), keep_signals=True, **QUICK)
-    points = gearsim.datasets.crack_severity(2, seed=2, **kw)
+    kw = dict(depths=(1e-3,), keep_signals=True, iso_grade=6, **QUICK)
+    points = gearsim.datasets.crack_severity(2, seed=2, output="points", **kw)
     measured = gearsim.datasets.crack_severity(2, seed=2, output="measured", **kw)
     assert points.attrs["output"] == "points" and measured.attrs["output"] == "measured"
     assert np.array_equal(points.motor_torque.values, measured.motor_torque.values)

@@ -17,7 +17,7 @@ from .features import Features
 from .stiffness.tooth_errors import ToothErrors
 from .sweep import sweep
 
-__all__ = ["crack_severity", "fault_kinds", "to_frame"]
+__all__ = ["crack_severity", "fault_kinds", "to_frame", "SEVERITY_DEPTHS", "LOADED_TORQUE_SCALE"]
 
 
 def _range(name: str, value: Sequence[float] | float, unit: str, lo: float = 0.0) -> tuple[float, float]:
@@ -61,6 +61,12 @@ def _grades(value: Sequence[int] | int | None) -> tuple[int, int] | None:
 _OUTPUTS = ("points", "measured")
 #: The drawn motor torque of a data set, as multiples of the base system's when not given.
 TORQUE_SCALE = (0.5, 1.5)
+#: The drawn motor torque of :func:`crack_severity` (and the detection benchmark), as multiples
+#: of the base system's: 50-150 N m on the paper's 20 N m, tangential loads of 100-300 N per mm
+#: of face width, those of an industrial ground pair of this size. At the paper's 10-30 N m the
+#: ISO 1328 grade-6 pitch deviations exceed the mesh deflection, the teeth separate every
+#: revolution, and that impact hides any crack below half the tooth (docs/detection.md §6).
+LOADED_TORQUE_SCALE = (2.5, 7.5)
 
 
 def _base(base_system: System | None, grades: tuple[int, int] | None) -> System:
@@ -80,10 +86,12 @@ def _base(base_system: System | None, grades: tuple[int, int] | None) -> System:
 
 
 def _ranges(base: System, motor_torque: Any, pinion_rpm: Any, friction: Any, noise_level: Any,
-            transfer_frequency: Any, transfer_damping: Any) -> dict[str, tuple[float, float]]:
-    """The (low, high) range of each drawn condition, in the order they are drawn."""
+            transfer_frequency: Any, transfer_damping: Any,
+            scale: tuple[float, float] = TORQUE_SCALE) -> dict[str, tuple[float, float]]:
+    """The (low, high) range of each drawn condition, in the order they are drawn; the torque,
+    when not given, ``scale`` times the base system's."""
     if motor_torque is None:
-        motor_torque = (TORQUE_SCALE[0] * base.motor_torque, TORQUE_SCALE[1] * base.motor_torque)
+        motor_torque = (scale[0] * base.motor_torque, scale[1] * base.motor_torque)
     return {
         "motor_torque": _range("motor_torque", motor_torque, "N m"),
         "pinion_rpm": _range("pinion_rpm", pinion_rpm, "rev/min"),
@@ -128,19 +136,24 @@ def _finish(ds: Any, output: str, base: System) -> Any:
     return ds
 
 
+#: The severity classes of :func:`crack_severity` (m): healthy, then 3 to 4.5 mm of the 5.16 mm a
+#: 45 deg crack may run on the paper's pinion before it crosses the tooth.
+SEVERITY_DEPTHS = (0.0, 3.0e-3, 3.5e-3, 4.0e-3, 4.5e-3)
+
+
 def crack_severity(
     n_cases: int = 64,
     *,
     seed: int = 0,
-    depths: Sequence[float] = (0.0, 0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3),
+    depths: Sequence[float] = SEVERITY_DEPTHS,
     motor_torque: Sequence[float] | float | None = None,
     pinion_rpm: Sequence[float] = (1500.0, 3000.0),
     friction: Sequence[float] = (0.0, 0.08),
     noise_level: Sequence[float] = (0.0, 0.3),
     transfer_frequency: Sequence[float] = (2500.0, 6000.0),
     transfer_damping: Sequence[float] = (0.02, 0.1),
-    iso_grade: Sequence[int] | int | None = 6,
-    output: str = "points",
+    iso_grade: Sequence[int] | int | None = 5,
+    output: str = "measured",
     duration: float = 0.1,
     fs: float = 20000.0,
     base_system: System | None = None,
@@ -166,6 +179,25 @@ def crack_severity(
     data set, bit for bit, on any machine, thread count or cluster; with ``store=`` an
     interrupted build resumes (see :func:`gearsim.sweep`).
 
+    The defaults give classes that a classifier can tell apart under this variation: a random
+    forest (scikit-learn, 200 trees, ``random_state=0``) on the default indicators, 5-fold
+    stratified cross-validation, scores 0.96 +- 0.04 on cracked vs healthy (always guessing
+    "cracked" scores 0.80) and 0.86 +- 0.06 on the five classes (chance 0.20) at 100 cases,
+    seed 0 (tests/test_detection.py checks a smaller set). The defaults of gearsim 0.x (the
+    paper's 10-30 N m, ISO grade 6, 0.5-2 mm cracks, point samples) scored 0.78 and 0.18, no
+    better than guessing, because (docs/detection.md §6):
+
+    - at 10-30 N m the grade-6 pitch deviations (8.5 um) exceed the mesh deflection, the teeth
+      separate every revolution on healthy and cracked pairs alike, and that impact rules every
+      indicator; at 50-150 N m (100-300 N per mm of face width) they separate in ~15 % of the
+      records and at grade 5 almost never;
+    - cracks of 0.5-2 mm, below half of the 5.16 mm a crack may run through the tooth, change
+      the mesh stiffness less than the manufacturing errors do: even one at a time, with the
+      other conditions varying, FM4 reads an AUC of 0.5-0.6 for them against healthy pairs;
+      3-4.5 mm cracks read 0.8-1.0;
+    - point samples fold the mesh harmonics above fs/2 into the band (``output="measured"``
+      anti-aliases).
+
     Parameters
     ----------
     n_cases : int
@@ -173,11 +205,12 @@ def crack_severity(
     seed : int
         Seed of every random draw.
     depths : sequence of float
-        Crack depth of each severity class (m, along the crack from the root; 0 is healthy).
+        Crack depth of each severity class (m, along the crack from the root; 0 is healthy);
+        default :data:`SEVERITY_DEPTHS`, 0, 3, 3.5, 4 and 4.5 mm.
     motor_torque : (low, high), float or None
-        Range of the motor torque (N m); default None: 0.5 to 1.5 times
-        ``base_system.motor_torque`` (10-30 N m for the paper's 20 N m), so that a heavily
-        loaded base system keeps its load.
+        Range of the motor torque (N m); default None: 2.5 to 7.5 times
+        ``base_system.motor_torque`` (50-150 N m for the paper's 20 N m,
+        :data:`LOADED_TORQUE_SCALE`), so that a heavily loaded base system keeps its load.
     pinion_rpm, friction : (low, high) or float
         Ranges of the pinion speed (rev/min, default 1500-3000 whatever ``base_system``'s
         speed) and friction coefficient; one number fixes the condition.
@@ -186,18 +219,18 @@ def crack_severity(
     transfer_frequency, transfer_damping : (low, high) or float
         Ranges of the transfer-path resonance (Hz, below fs/2) and its damping ratio.
     iso_grade : int, (low, high) or None
-        ISO 1328-1:2013 tolerance class of both gears (1 finest to 11), default 6 (ground
-        gears of general machinery), or an inclusive range of classes drawn uniformly per
-        case; each case draws its errors with its own ``error_seed``. At class 6 the pitch
-        deviations (f_pT 8.5 um on the paper's gears) exceed the mesh deflection at these
-        loads, so teeth separate once per revolution (``contact_lost``). None: the gears of
-        ``base_system`` as they are (ideal teeth for :meth:`System.paper`), the data set of
-        gearsim before manufacturing errors, record for record.
-    output : {"points", "measured"}
+        ISO 1328-1:2013 tolerance class of both gears (1 finest to 11), default 5 (precision
+        ground gears), or an inclusive range of classes drawn uniformly per case; each case
+        draws its errors with its own ``error_seed``. At class 6 the pitch deviations (f_pT
+        8.5 um on the paper's gears) exceed the mesh deflection at the paper's 20 N m, so teeth
+        separate once per revolution (``contact_lost``). None: the gears of ``base_system`` as
+        they are (ideal teeth for :meth:`System.paper`).
+    output : {"measured", "points"}
         How the records are sampled (``output=`` of :func:`gearsim.simulate`); default
-        ``"points"``, the data sets of earlier versions bit for bit. ``"measured"`` is the
-        better choice for a new data set: point samples fold the mesh harmonics above fs/2
-        into the band, onto the shaft-order sidebands when fs / f_pinion is a whole number.
+        ``"measured"``: point samples fold the mesh harmonics above fs/2 into the band, onto
+        the shaft-order sidebands when fs / f_pinion is a whole number. ``"points"`` with
+        ``iso_grade=6``, ``depths=(0, 0.5e-3, 1e-3, 1.5e-3, 2e-3)`` and
+        ``motor_torque=(10, 30)`` gives the data sets of earlier versions bit for bit.
     duration, fs : float
         Record length (s; at least one pinion revolution at the lowest speed) and sampling
         frequency (Hz).
@@ -243,7 +276,7 @@ def crack_severity(
     >>> sorted(ds.severity.values.tolist()), ds.signal.shape
     ([0, 0, 1, 1], (4, 600))
     >>> ds.iso_grade.values.tolist(), len(set(ds.error_seed.values.tolist()))  # four different gear pairs
-    ([6, 6, 6, 6], 4)
+    ([5, 5, 5, 5], 4)
     """
     n = v.integer("n_cases", n_cases, 1)
     rng = np.random.default_rng(v.integer("seed", seed, 0))
@@ -256,7 +289,8 @@ def crack_severity(
         raise ParameterError(f"depths = {list(depths)!r} is out of range: one or more crack depths >= 0 (m)")
     grades = _grades(iso_grade)
     base = _base(base_system, grades)
-    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping)
+    ranges = _ranges(base, motor_torque, pinion_rpm, friction, noise_level, transfer_frequency, transfer_damping,
+                     LOADED_TORQUE_SCALE)
     v.choice("output", output, _OUTPUTS)
     # balanced classes: each severity n / k times (the first n % k classes once more), shuffled
     severity = rng.permutation(np.arange(n) % len(depth_list))

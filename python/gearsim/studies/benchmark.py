@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from ..datasets import _OUTPUTS, _base, _draw_conditions, _grades, _ranges
+from ..datasets import _OUTPUTS, LOADED_TORQUE_SCALE, _base, _draw_conditions, _grades, _ranges
 from ..dynamics.system import System
 from ..errors import ParameterError, ParameterTypeError
 from ..features import INDICATORS, Features
@@ -35,7 +35,7 @@ FEATURES = tuple(INDICATORS) + tf.NAMES
 #: 5.16 mm a 45 deg crack may run on the paper's pinion before it crosses the tooth.
 DEPTHS = (0.5e-3, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3)
 #: Default motor torque, as multiples of the base system's (50-150 N m on the paper's 20 N m).
-TORQUE_SCALE = (2.5, 7.5)
+TORQUE_SCALE = LOADED_TORQUE_SCALE
 #: spawn_key roles of ``numpy.random.SeedSequence(seed, spawn_key=(role, index, ...))``.
 ROLES = {"conditions": 0, "healthy": 1, "control": 2, "cracked": 3}
 
@@ -204,9 +204,8 @@ def detection(
         grades = _grades(errors_grade)
     base = _base(base_system, grades)
     with v.named({"pinion_rpm": "speed"}):
-        ranges = _ranges(base, motor_torque, speed, friction, noise_level, transfer_frequency, transfer_damping)
-    if motor_torque is None:
-        ranges["motor_torque"] = (TORQUE_SCALE[0] * base.motor_torque, TORQUE_SCALE[1] * base.motor_torque)
+        ranges = _ranges(base, motor_torque, speed, friction, noise_level, transfer_frequency, transfer_damping,
+                         TORQUE_SCALE)
     if ranges["pinion_rpm"][0] <= 0:
         raise ParameterError(f"speed = {speed!r} is out of range: pinion speeds > 0 (rev/min)")
     if ranges["transfer_frequency"][1] >= fs / 2 or ranges["transfer_frequency"][0] <= 0:
