@@ -105,3 +105,29 @@ def test_bad_scores(healthy, damaged, error, match):
 def test_bad_level(level):
     with pytest.raises(ParameterError, match=rf"level = {level} is out of range: a probability in \(0, 1\)"):
         gearsim.roc([1, 2], [3, 4]).ci(level)
+
+
+def test_compare_aucs_is_delong_s_paired_test():
+    rng = np.random.default_rng(11)
+    h = rng.normal(size=(25, 2)).round(1)
+    d = rng.normal(0.8, size=(18, 2)).round(1)
+    d[:, 1] += 0.5 * d[:, 0]  # correlated scores on the same records
+
+    def psi(x1, x0):
+        return (x1[:, None] > x0[None, :]) + 0.5 * (x1[:, None] == x0[None, :])
+
+    pa, pb = psi(d[:, 0], h[:, 0]), psi(d[:, 1], h[:, 1])
+    v10 = np.vstack([pa.mean(axis=1), pb.mean(axis=1)])
+    v01 = np.vstack([pa.mean(axis=0), pb.mean(axis=0)])
+    c10, c01 = np.cov(v10), np.cov(v01)
+    var = (c10[0, 0] + c10[1, 1] - 2 * c10[0, 1]) / 18 + (c01[0, 0] + c01[1, 1] - 2 * c01[0, 1]) / 25
+    out = gearsim.compare_aucs(h, d)
+    assert out["difference"] == pytest.approx(pa.mean() - pb.mean(), abs=1e-15)
+    assert out["se"] == pytest.approx(math.sqrt(var), rel=1e-12)
+    assert out["p"] == pytest.approx(2 * (1 - 0.5 * (1 + math.erf(abs(out["z"]) / math.sqrt(2)))), rel=1e-12)
+    same = gearsim.compare_aucs(np.column_stack([h[:, 0]] * 2), np.column_stack([d[:, 0]] * 2))
+    assert same["difference"] == 0 and same["se"] == 0 and same["p"] == 1.0
+    with pytest.raises(ParameterError, match=r"healthy has shape \(25,\): \(records, 2\)"):
+        gearsim.compare_aucs(h[:, 0], d)
+    with pytest.raises(ParameterError, match="damaged has 1 records with both scores finite"):
+        gearsim.compare_aucs(h, d[:1])

@@ -31,6 +31,7 @@ from .signal import (
     TimeSynchronousAverage,
     analytic_signal,
     cepstrum,
+    compare_aucs,
     cwt,
     envelope_spectrum,
     indicators,
@@ -149,4 +150,5 @@ __all__ = [
     "tsa_residual",
     "roc",
     "ROC",
+    "compare_aucs",
 ]

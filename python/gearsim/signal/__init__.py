@@ -19,7 +19,7 @@ from .condition import Indicators, indicators, na4_history, tsa_residual
 from .contrast import shock_contrast
 from .filterbank import Kurtogram, KurtogramCell, kurtogram
 from .measurement import band_energies, measure, transfer_path
-from .discrimination import ROC, roc
+from .discrimination import ROC, compare_aucs, roc
 from .peaks import MaxComponent, max_component, peak_times, shock_times
 from .spectral import Spectrum, analytic_signal, spectrum
 from .timefrequency import TimeFrequency, istransform, spwvd, stransform
@@ -29,4 +29,4 @@ __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", 
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
            "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure",
            "envelope_spectrum", "SpectralKurtosis", "spectral_kurtosis", "Cepstrum", "cepstrum", "prewhiten", "Kurtogram",
-           "KurtogramCell", "kurtogram", "na4_history", "tsa_residual", "shock_contrast", "ROC", "roc"]
+           "KurtogramCell", "kurtogram", "na4_history", "tsa_residual", "shock_contrast", "ROC", "roc", "compare_aucs"]

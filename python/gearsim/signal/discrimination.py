@@ -23,7 +23,7 @@ from ..errors import ParameterError, ParameterTypeError
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["ROC", "roc"]
+__all__ = ["ROC", "roc", "compare_aucs"]
 
 
 def _midranks(x: np.ndarray) -> np.ndarray:
@@ -215,3 +215,50 @@ def roc(healthy: Any, damaged: Any) -> ROC:
     tpr = (x1.size - np.searchsorted(s1, thresholds, side="left")) / x1.size
     return ROC(healthy=x0, damaged=x1, auc=auc, variance=var, dropped=dropped, fpr=fpr.astype(float),
                tpr=tpr.astype(float), thresholds=thresholds)
+
+
+def compare_aucs(healthy: Any, damaged: Any) -> dict[str, float]:
+    """DeLong's test of two scores' AUCs on the same records (DeLong et al. 1988).
+
+    Parameters
+    ----------
+    healthy, damaged : array_like, shape (n0, 2) and (n1, 2)
+        The two scores (columns a and b) of each healthy and damaged record; a record with a
+        NaN in either column is dropped from both.
+
+    Returns
+    -------
+    dict
+        ``auc_a``, ``auc_b``, ``difference`` (a - b), ``se`` (from the covariance of the two
+        scores' structural components: the records are shared, so the AUCs are correlated),
+        ``z`` and the two-sided ``p`` of the normal approximation, ``dropped``.
+
+    Examples
+    --------
+    >>> import numpy as np, gearsim
+    >>> h = np.array([[1, 1], [2, 3], [3, 2], [3, 3]]); d = np.array([[3, 4], [4, 5], [5, 6]])
+    >>> out = gearsim.compare_aucs(h, d)
+    >>> round(out["auc_a"], 4), out["auc_b"], round(out["difference"], 4)
+    (0.9167, 1.0, -0.0833)
+    """
+    h, d = np.asarray(healthy, dtype=float), np.asarray(damaged, dtype=float)
+    for name, a in (("healthy", h), ("damaged", d)):
+        if a.ndim != 2 or a.shape[1] != 2:
+            raise ParameterError(f"{name} has shape {a.shape}: (records, 2), the two scores of each record")
+    keep0, keep1 = np.isfinite(h).all(axis=1), np.isfinite(d).all(axis=1)
+    h, d = h[keep0], d[keep1]
+    for name, a in (("healthy", h), ("damaged", d)):
+        if a.shape[0] < 2:
+            raise ParameterError(f"{name} has {a.shape[0]} records with both scores finite: at least 2")
+    auc_a, v10a, v01a = _components(h[:, 0], d[:, 0])
+    auc_b, v10b, v01b = _components(h[:, 1], d[:, 1])
+    n0, n1 = h.shape[0], d.shape[0]
+    s10 = np.cov(np.vstack([v10a, v10b]), ddof=1)
+    s01 = np.cov(np.vstack([v01a, v01b]), ddof=1)
+    var = (s10[0, 0] + s10[1, 1] - 2 * s10[0, 1]) / n1 + (s01[0, 0] + s01[1, 1] - 2 * s01[0, 1]) / n0
+    diff = auc_a - auc_b
+    se = math.sqrt(max(float(var), 0.0))
+    z = diff / se if se > 0 else (0.0 if diff == 0 else math.copysign(math.inf, diff))
+    p = 2.0 * (1.0 - NormalDist().cdf(abs(z))) if math.isfinite(z) else 0.0
+    return {"auc_a": auc_a, "auc_b": auc_b, "difference": diff, "se": se, "z": z, "p": p,
+            "dropped": int((~keep0).sum() + (~keep1).sum())}

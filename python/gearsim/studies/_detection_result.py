@@ -13,7 +13,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import GearsimError, ParameterError, ValidityWarning
 from ..features import INDICATORS
-from ..signal.discrimination import ROC, roc
+from ..signal.discrimination import ROC, compare_aucs, roc
 from ._detection_features import NAMES as _TRANSFORM_FEATURES
 
 if TYPE_CHECKING:
@@ -98,6 +98,17 @@ class Detection:
         else:
             other = self.cracked[self._depth(depth), :, j]
         return roc(sign * self.healthy[:, j], sign * other)
+
+    def compare(self, feature_a: str, feature_b: str, depth: float) -> dict[str, float]:
+        """DeLong's paired test of two features' AUCs at ``depth`` (m) on the same records
+        (:func:`gearsim.compare_aucs`): ``difference`` = AUC_a - AUC_b, its ``se``, ``z`` and
+        two-sided ``p``; e.g. ``compare("sc_spwvd", "sc_cwt", 3e-3)`` for the paper's claim."""
+        a, b = self._column(feature_a), self._column(feature_b)
+        k = self._depth(depth)
+        sa, sb = ORIENTATION[feature_a], ORIENTATION[feature_b]
+        h = np.column_stack([sa * self.healthy[:, a], sb * self.healthy[:, b]])
+        c = np.column_stack([sa * self.cracked[k, :, a], sb * self.cracked[k, :, b]])
+        return compare_aucs(h, c)
 
     def _table(self, level: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """AUC, CI bounds and dropped records (features x depths), and the control AUC."""
