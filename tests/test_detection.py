@@ -113,6 +113,15 @@ def test_result_api(ideal):
     assert ax.get_xlabel() == "crack depth (mm)" and len(ax.lines) == 3
 
 
+def test_compare_is_the_paired_test_of_the_features_rocs(ideal):
+    out = ideal.compare("fm4", "rms", 2e-3)
+    assert out["auc_a"] == ideal.auc()["fm4"][2e-3] and out["auc_b"] == ideal.auc()["rms"][2e-3]
+    same = ideal.compare("fm4", "fm4", 2e-3)
+    assert same["difference"] == 0 and same["p"] == 1.0
+    with pytest.raises(ParameterError, match="feature = 'fm5' is not one of"):
+        ideal.compare("fm4", "fm5", 2e-3)
+
+
 def test_minimum_detectable_rule():
     # AUC rows chosen by hand: the tail rule, interpolation, "at most d1", "not reached"
     depths = np.array([1e-3, 2e-3, 3e-3])
