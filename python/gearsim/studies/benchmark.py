@@ -159,8 +159,8 @@ def detection(
         grade-6 pitch deviations exceed the mesh deflection, the teeth separate every
         revolution and that impact, not the crack, rules every indicator (docs/detection.md §6).
     transient : float
-        Settling time dropped before each record (s, >= 0); 0.1 s lets the start-up
-        vibration of the paper's system decay (docs/detection.md §2).
+        Settling time dropped before each record (s, >= 0); after 0.1 s the paper's system
+        repeats each hunting period to round-off (docs/detection.md §1).
     output : {"measured", "points"}
         Sampling of :func:`gearsim.simulate`; "measured" (anti-aliased) by default.
     fs : float
