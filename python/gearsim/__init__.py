@@ -15,11 +15,25 @@ Examples
 from __future__ import annotations
 
 from ._core import __version__
-from .dynamics import PairStiffnessCurve, Response, SpeedProfile, System, load, simulate, simulate_many
+from .dynamics import (
+    Campbell,
+    Modes,
+    PairStiffnessCurve,
+    Response,
+    SpeedProfile,
+    System,
+    campbell,
+    load,
+    modes,
+    simulate,
+    simulate_many,
+)
 from .errors import GearsimError
 from .features import Features
 from .signal import (
+    BandMetrics,
     Cepstrum,
+    FaultBands,
     Decomposition,
     Indicators,
     Kurtogram,
@@ -34,6 +48,7 @@ from .signal import (
     compare_aucs,
     cwt,
     envelope_spectrum,
+    fault_bands,
     indicators,
     istransform,
     kurtogram,
@@ -116,6 +131,10 @@ __all__ = [
     "PairStiffnessCurve",
     "simulate",
     "simulate_many",
+    "modes",
+    "Modes",
+    "campbell",
+    "Campbell",
     "sweep",
     "open_sweep",
     "Features",
@@ -125,6 +144,9 @@ __all__ = [
     "Spectrum",
     "kurtogram",
     "Kurtogram",
+    "fault_bands",
+    "FaultBands",
+    "BandMetrics",
     "analytic_signal",
     "tsa",
     "TimeSynchronousAverage",

@@ -47,8 +47,11 @@ __all__ = [
     "speed_time_at",
     "simulate",
     "simulate_many",
+    "linear_model",
     "kurtogram",
     "kurtogram_cell",
+    "fault_bands",
+    "band_metrics",
     "check_design_torque",
     "check_torque",
     "relief_design_bounds",
@@ -415,6 +418,9 @@ def transmission_error_map(
     crack: _CrackLike | None = None,
     faults: Sequence[_FaultLike] = ...,
 ) -> dict[str, Any]: ...  # peak_to_peak, mean: (modifications, torques) arrays; warnings: list[str]
+def linear_model(
+    pinion: _GearLike, wheel: _GearLike, system: _SystemLike, mesh_stiffness: float | None = None
+) -> dict[str, Any]: ...  # mass, damping, mesh, coupling, bearing (8 x 8), mesh_direction, mesh_stiffness, mesh_damping
 def check_design_torque(torque: float) -> None: ...
 def relief_design_bounds(
     pinion: _GearLike, wheel: _GearLike, max_length: float | None, max_relief: float | None
@@ -427,3 +433,28 @@ def kurtogram(
 def kurtogram_cell(
     x: npt.NDArray[np.float64], levels: int, row: int, cell: int
 ) -> tuple[npt.NDArray[np.complex128], int, float]: ...  # values, decimation factor, input index of output 0
+def fault_bands(
+    rotation_frequency: float,
+    teeth_in: int,
+    teeth_out: int,
+    harmonics: Sequence[int],
+    sidebands: Sequence[int],
+    width: float | None,
+    domain: str,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    list[str],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+]: ...  # centres, lows, highs, labels, groups, harmonics, signed sidebands
+def band_metrics(
+    frequency: npt.NDArray[np.float64],
+    amplitude: npt.NDArray[np.float64],
+    low: npt.NDArray[np.float64],
+    high: npt.NDArray[np.float64],
+    window: str,
+    n: int,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], float]: ...

@@ -23,10 +23,16 @@ mod _core {
     // the fast kurtogram (docs/signal.md §15)
     #[pymodule_export]
     use super::signal::{kurtogram, kurtogram_cell};
+    // the fault bands of a mesh and their metrics (docs/signal.md §16)
+    #[pymodule_export]
+    use super::signal::{band_metrics, fault_bands};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]
     use super::dynamics::{case_notes, check_case, check_speed, check_system, pair_stiffness_curve, simulate, simulate_many, speed_profile_at, speed_time_at};
+    // the linearised model for modes (docs/dynamics.md §18)
+    #[pymodule_export]
+    use super::dynamics::linear_model;
     #[pymodule_export]
     use super::stiffness::{check_crack, check_fault, check_gear, check_modification, check_tooth_errors, crack_geometry, gear_geometry, iso1328, iso6336, mesh_stiffness, pair_geometry, pair_stiffness, tooth_error_table};
 

@@ -1,7 +1,8 @@
 """Signal processing for crack detection: spectrum, analytic signal, time-synchronous
 average, regular/residual/difference signals, gear condition indicators, the SPWVD, CWT and
-S-transform, the shock contrast of a time-frequency map, peak picking, the envelope spectrum, spectral kurtosis, the cepstrum and
-prewhitening, NA4 over a history, ROC statistics of a detection score, and the measurement chain (transfer path, noise) applied to a simulated signal.
+S-transform, the shock contrast of a time-frequency map, peak picking, the fault bands of a mesh, the
+envelope spectrum, spectral kurtosis, the cepstrum and prewhitening, NA4 over a history, ROC statistics
+of a detection score, and the measurement chain (transfer path, noise) applied to a simulated signal.
 
 Works on any 1-D signal sampled at ``fs`` (Hz); the kernels run in Rust (``src/signal``) with
 the GIL released. Definitions follow Lebold et al. (2000) and the MATLAB Predictive
@@ -13,6 +14,7 @@ kurtosis-type indicators use the Pearson convention (3 for Gaussian noise). See
 from __future__ import annotations
 
 from .wavelet import cwt
+from .bands import BandMetrics, FaultBands, fault_bands
 from .cepstral import Cepstrum, cepstrum, prewhiten
 from .envelope import SpectralKurtosis, envelope_spectrum, spectral_kurtosis
 from .condition import Indicators, indicators, na4_history, tsa_residual
@@ -29,4 +31,5 @@ __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", 
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
            "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure",
            "envelope_spectrum", "SpectralKurtosis", "spectral_kurtosis", "Cepstrum", "cepstrum", "prewhiten", "Kurtogram",
-           "KurtogramCell", "kurtogram", "na4_history", "tsa_residual", "shock_contrast", "ROC", "roc", "compare_aucs"]
+           "KurtogramCell", "kurtogram", "FaultBands", "BandMetrics", "fault_bands", "na4_history", "tsa_residual",
+           "shock_contrast", "ROC", "roc", "compare_aucs"]

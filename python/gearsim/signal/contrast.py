@@ -1,6 +1,6 @@
 """How clearly the once-per-revolution shocks stand out of a time-frequency map: one scalar per
 map, so that transforms can be compared on the same records by a number rather than a picture
-(docs/signal.md §15)."""
+(docs/signal.md §17)."""
 
 from __future__ import annotations
 
