@@ -1,7 +1,8 @@
-"""The transform-based features of the detection benchmark, computed blind, with fixed
-parameters, in the sweep's workers (docs/detection.md §4): the fast kurtogram's largest
-kurtosis, the squared-envelope spectrum of its best band at the first shaft orders, and the
-shock contrast of the CWT, S-transform and SPWVD maps of the residual signal."""
+"""The band and transform features of the detection benchmark, computed blind, with fixed
+parameters, in the sweep's workers (docs/detection.md §4): the power in the shaft sidebands of
+the mesh harmonics over the mesh lines' (fault bands), the fast kurtogram's largest kurtosis,
+the squared-envelope spectrum of its best band at the first shaft orders, and the shock
+contrast of the CWT, S-transform and SPWVD maps of the residual signal."""
 
 from __future__ import annotations
 
@@ -13,9 +14,11 @@ from typing import Any
 import numpy as np
 
 from ..dynamics.response import Response
+from ..signal.bands import fault_bands
 from ..signal.contrast import shock_contrast
 from ..signal.envelope import envelope_spectrum
 from ..signal.filterbank import kurtogram
+from ..signal.spectral import spectrum
 from ..signal.synchronous import residual
 from ..signal.timefrequency import spwvd, stransform
 from ..signal.wavelet import cwt
@@ -32,9 +35,12 @@ CWT_ROWS = 48
 SPWVD_FREQS = 256
 #: Shaft orders read on the squared-envelope spectrum.
 SES_ORDERS = (1, 2, 3)
+#: Mesh harmonics and shaft-order sidebands of the fault-band feature; bands half a shaft order
+#: wide (a hunting period's spectrum resolves a sixth of one).
+BAND_HARMONICS, BAND_SIDEBANDS, BAND_WIDTH = (1, 2, 3), (1, 2, 3), 0.5
 
 #: The features this module computes, in order.
-NAMES = ("kurtogram_max",) + tuple(f"ses_{k}x" for k in SES_ORDERS) + ("sc_cwt", "sc_stransform", "sc_spwvd")
+NAMES = ("fault_band_ratio", "kurtogram_max",) + tuple(f"ses_{k}x" for k in SES_ORDERS) + ("sc_cwt", "sc_stransform", "sc_spwvd")
 #: Those that need the residual's time-frequency maps (the costly part).
 MAPS = ("sc_cwt", "sc_stransform", "sc_spwvd")
 
@@ -52,6 +58,15 @@ class TransformFeatures:
         system = response.system
         fr, fm = system.pinion_rotation_frequency, system.mesh_frequency
         out: dict[str, float] = {}
+        if "fault_band_ratio" in self.names:
+            pinion, wheel = system.pair.pinion.teeth, system.pair.wheel.teeth
+            bands = fault_bands(fr, pinion, wheel, harmonics=BAND_HARMONICS, sidebands=(0,) + BAND_SIDEBANDS,
+                                width=BAND_WIDTH * fr)
+            mesh = bands[bands.groups == 4]  # the mesh lines and their input-shaft sidebands
+            power = mesh.metrics(spectrum(x, fs)).power
+            # each mesh line once (a band table may repeat it per sideband group)
+            lines = sum(power[(mesh.sidebands == 0) & (mesh.harmonics == h)][0] for h in BAND_HARMONICS)
+            out["fault_band_ratio"] = float(power[mesh.sidebands != 0].sum() / lines)
         if any(n == "kurtogram_max" or n.startswith("ses_") for n in self.names):
             k = kurtogram(x, fs)
             out["kurtogram_max"] = float(np.nanmax(k.kurtosis))
@@ -78,5 +93,6 @@ class TransformFeatures:
 
 def describe() -> dict[str, Any]:
     """The fixed parameters, for the result's attributes."""
-    return {"band_fraction_of_fs": list(BAND), "hop": HOP, "bins": BINS, "cwt_rows": CWT_ROWS,
+    return {"fault_band_harmonics": list(BAND_HARMONICS), "fault_band_sidebands": list(BAND_SIDEBANDS),
+            "fault_band_width_orders": BAND_WIDTH, "band_fraction_of_fs": list(BAND), "hop": HOP, "bins": BINS, "cwt_rows": CWT_ROWS,
             "spwvd_freqs": SPWVD_FREQS, "ses_orders": list(SES_ORDERS)}

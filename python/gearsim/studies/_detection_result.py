@@ -24,7 +24,8 @@ __all__ = ["Detection", "ORIENTATION"]
 #: The sign each feature is scored with, fixed before any data: +1, "larger = damaged", for
 #: every one: a crack's once-per-revolution shock raises the moments of the record, of the
 #: difference and residual signals (FM4, M6A, M8A, NA4) and of the mesh-band envelope (NB4),
-#: the TSA's peak-to-peak (FM0), the energy off the mesh lines (energy ratio, SER), the impulsive
+#: the TSA's peak-to-peak (FM0), the energy off the mesh lines (energy ratio, SER, the fault
+#: bands' sideband-to-mesh power), the impulsive
 #: band's kurtosis and its envelope's shaft-order lines, and the shock contrast of every map. A
 #: feature expected to fall would carry -1.
 ORIENTATION = {name: 1 for name in tuple(INDICATORS) + _TRANSFORM_FEATURES}

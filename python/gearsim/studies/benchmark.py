@@ -28,8 +28,9 @@ from ._detection_result import ORIENTATION, Detection
 __all__ = ["detection", "Detection", "FEATURES", "ORIENTATION", "DEPTHS", "TORQUE_SCALE"]
 
 #: Every feature the benchmark can score: the indicators of :class:`gearsim.Indicators`, the
-#: kurtogram's largest kurtosis, the squared-envelope lines at shaft orders 1-3, and the shock
-#: contrast of the CWT, S-transform and SPWVD maps of the residual.
+#: sideband-to-mesh power of the fault bands (:func:`gearsim.fault_bands`), the kurtogram's
+#: largest kurtosis, the squared-envelope lines at shaft orders 1-3, and the shock contrast of
+#: the CWT, S-transform and SPWVD maps of the residual.
 FEATURES = tuple(INDICATORS) + tf.NAMES
 #: Default crack depths (m, along the crack from the root of pinion tooth 0): up to 4 mm of the
 #: 5.16 mm a 45 deg crack may run on the paper's pinion before it crosses the tooth.
