@@ -79,5 +79,5 @@ def test_quick_start_from_the_wheel_in_a_fresh_venv(dist, tmp_path):
     assert run.returncode == 0, run.stderr
     summary = json.loads((tmp_path / "results" / "summary.json").read_text())
     figures = {f for c in summary["claims"] for f in c["figures"]}
-    assert len(figures) == 18 and all((tmp_path / "results" / f).stat().st_size > 10_000 for f in figures)
+    assert len(figures) == 19 and all((tmp_path / "results" / f).stat().st_size > 10_000 for f in figures)
     assert (tmp_path / "results" / "report.html").exists()
