@@ -49,6 +49,9 @@ __all__ = [
     "simulate_many",
     "kurtogram",
     "kurtogram_cell",
+    "order_track",
+    "check_order",
+    "estimate_speed",
     "check_design_torque",
     "check_torque",
     "relief_design_bounds",
@@ -427,3 +430,22 @@ def kurtogram(
 def kurtogram_cell(
     x: npt.NDArray[np.float64], levels: int, row: int, cell: int
 ) -> tuple[npt.NDArray[np.complex128], int, float]: ...  # values, decimation factor, input index of output 0
+def order_track(
+    x: npt.NDArray[np.float64],
+    fs: float,
+    speed: npt.NDArray[np.float64] | None,
+    tacho: npt.NDArray[np.float64] | None,
+    pulses_per_revolution: int,
+    samples_per_revolution: int | None,
+    memory_limit: float,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int, int, float]: ...  # values, time s, first step, spr, min cut-off Hz
+def check_order(order: float, samples_per_revolution: int) -> None: ...
+def estimate_speed(
+    x: npt.NDArray[np.float64],
+    fs: float,
+    order: float,
+    band: tuple[float, float] | None,
+    initial_rpm: float | None,
+    rpm_range: tuple[float, float] | None,
+    memory_limit: float,
+) -> dict[str, Any]: ...  # rpm, valid, ridge_time, ridge_rpm, band, nperseg, taps

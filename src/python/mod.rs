@@ -23,6 +23,9 @@ mod _core {
     // the fast kurtogram (docs/signal.md §15)
     #[pymodule_export]
     use super::signal::{kurtogram, kurtogram_cell};
+    // order tracking and tacho-less speed (docs/signal.md §16-17)
+    #[pymodule_export]
+    use super::signal::{check_order, estimate_speed, order_track};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]

@@ -2,7 +2,7 @@
 use super::errors::to_py;
 use super::runtime::{array2, interruptible, pool};
 use crate::error::GearError;
-use crate::signal::{Double, Precision, Single, analytic, cepstrum as cep, cwt as wavelet, envelope, indicators as ind, kurtosis, spectrum, tfr, tsa as sync};
+use crate::signal::{Double, Precision, Single, analytic, cepstrum as cep, cwt as wavelet, envelope, indicators as ind, kurtosis, order, spectrum, speed, tfr, tsa as sync};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -387,4 +387,66 @@ pub fn kurtogram_cell<'py>(
     let (c, factor, offset) =
         py.detach(|| crate::signal::kurtogram::cell_envelope(&v, levels, row, cell)).map_err(|e| to_py(py, e))?;
     Ok((c.into_pyarray(py), factor, offset))
+}
+
+/// Computed order tracking (`signal::order`): (values, time s, index of the first angle step,
+/// samples per revolution, lowest cut-off Hz); Ctrl-C stops it.
+#[pyfunction]
+#[pyo3(signature = (x, fs, speed, tacho, pulses_per_revolution, samples_per_revolution, memory_limit))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+pub fn order_track<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    speed: Option<PyReadonlyArray1<'py, f64>>,
+    tacho: Option<PyReadonlyArray1<'py, f64>>,
+    pulses_per_revolution: i64,
+    samples_per_revolution: Option<i64>,
+    memory_limit: f64,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, usize, usize, f64)> {
+    let v = x.as_array().to_vec();
+    let speed = speed.map(|s| s.as_array().to_vec());
+    let tacho = tacho.map(|t| t.as_array().to_vec());
+    let tr = interruptible(py, &None, |c| {
+        let model = order::angle_model(speed.as_deref(), tacho.as_deref(), pulses_per_revolution, v.len(), fs)?;
+        order::order_track(&v, fs, &model, samples_per_revolution, memory_limit, &|| c.load(std::sync::atomic::Ordering::Relaxed))
+    })?
+    .map_err(|e| to_py(py, e))?;
+    Ok((tr.values.into_pyarray(py), tr.time.into_pyarray(py), tr.first, tr.samples_per_revolution, tr.min_cutoff))
+}
+
+/// Checks an order against the Nyquist order samples_per_revolution / 2.
+#[pyfunction]
+pub fn check_order(py: Python<'_>, order: f64, samples_per_revolution: usize) -> PyResult<()> {
+    order::check_order(order, samples_per_revolution).map_err(|e| to_py(py, e))
+}
+
+/// Tacho-less speed (`signal::speed`): a dict of rpm, valid, ridge_time, ridge_rpm, band,
+/// nperseg and taps; Ctrl-C stops it.
+#[pyfunction]
+#[pyo3(signature = (x, fs, order, band, initial_rpm, rpm_range, memory_limit))]
+#[allow(clippy::too_many_arguments)]
+pub fn estimate_speed<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    order: f64,
+    band: Option<(f64, f64)>,
+    initial_rpm: Option<f64>,
+    rpm_range: Option<(f64, f64)>,
+    memory_limit: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let v = x.as_array().to_vec();
+    let hints = speed::Hints { band, initial_rpm, rpm_range };
+    let e = interruptible(py, &None, |c| speed::estimate_speed(&v, fs, order, &hints, memory_limit, &|| c.load(std::sync::atomic::Ordering::Relaxed)))?
+        .map_err(|e| to_py(py, e))?;
+    let d = PyDict::new(py);
+    d.set_item("rpm", e.rpm.into_pyarray(py))?;
+    d.set_item("valid", e.valid.into_pyarray(py))?;
+    d.set_item("ridge_time", e.ridge_time.into_pyarray(py))?;
+    d.set_item("ridge_rpm", e.ridge_rpm.into_pyarray(py))?;
+    d.set_item("band", e.band)?;
+    d.set_item("nperseg", e.nperseg)?;
+    d.set_item("taps", e.taps)?;
+    Ok(d)
 }

@@ -9,7 +9,9 @@ pub mod envelope;
 pub mod indicators;
 pub mod kurtogram;
 pub mod kurtosis;
+pub mod order;
 pub mod spectrum;
+pub mod speed;
 pub mod tfr;
 pub mod tsa;
 

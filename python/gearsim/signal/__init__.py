@@ -1,7 +1,8 @@
 """Signal processing for crack detection: spectrum, analytic signal, time-synchronous
 average, regular/residual/difference signals, gear condition indicators, the SPWVD, CWT and
 S-transform, peak picking, the envelope spectrum, spectral kurtosis, the cepstrum and
-prewhitening, and the measurement chain (transfer path, noise) applied to a simulated signal.
+prewhitening, order tracking at varying speed and the order spectrum, the speed without a
+tachometer, and the measurement chain (transfer path, noise) applied to a simulated signal.
 
 Works on any 1-D signal sampled at ``fs`` (Hz); the kernels run in Rust (``src/signal``) with
 the GIL released. Definitions follow Lebold et al. (2000) and the MATLAB Predictive
@@ -22,9 +23,12 @@ from .peaks import MaxComponent, max_component, peak_times, shock_times
 from .spectral import Spectrum, analytic_signal, spectrum
 from .timefrequency import TimeFrequency, istransform, spwvd, stransform
 from .synchronous import Decomposition, TimeSynchronousAverage, residual, tsa
+from .order import OrderSpectrum, OrderTracked, order_spectrum, order_track
+from .speed import SpeedEstimate, estimate_speed
 
 __all__ = ["Spectrum", "spectrum", "analytic_signal", "TimeSynchronousAverage", "tsa", "Decomposition", "residual",
            "Indicators", "indicators", "TimeFrequency", "spwvd", "stransform", "istransform", "cwt", "MaxComponent",
            "max_component", "peak_times", "shock_times", "band_energies", "transfer_path", "measure",
            "envelope_spectrum", "SpectralKurtosis", "spectral_kurtosis", "Cepstrum", "cepstrum", "prewhiten", "Kurtogram",
-           "KurtogramCell", "kurtogram"]
+           "KurtogramCell", "kurtogram", "OrderTracked", "order_track", "OrderSpectrum", "order_spectrum", "SpeedEstimate",
+           "estimate_speed"]
