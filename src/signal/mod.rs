@@ -1,7 +1,8 @@
 //! Signal processing for crack detection, independent of the gear model (any 1-D signal):
 //! spectra, the analytic signal, time-synchronous averaging, the residual and difference
 //! signals, the gear condition indicators, the envelope spectrum, spectral kurtosis and the
-//! cepstrum (docs/signal.md §2-5, §12-14).
+//! cepstrum, the fast kurtogram, order tracking at varying speed and the speed without a
+//! tachometer (docs/signal.md §2-5, §12-17).
 pub mod analytic;
 pub mod cepstrum;
 pub mod cwt;
@@ -11,6 +12,7 @@ pub mod kurtogram;
 pub mod kurtosis;
 pub mod order;
 pub mod spectrum;
+pub mod spline;
 pub mod speed;
 pub mod tfr;
 pub mod tsa;

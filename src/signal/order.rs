@@ -4,6 +4,7 @@
 //! cut-off follows the speed, so that it is also the anti-alias filter of the angle domain.
 
 use super::check_fs;
+use super::spline::Spline;
 use super::tfr::check_memory;
 use crate::error::{GearError, Result, general, real};
 use std::f64::consts::PI;
@@ -51,81 +52,6 @@ pub fn angle_from_speed(rpm: &[f64], n: usize, fs: f64) -> Result<AngleModel> {
         theta.push(acc);
     }
     Ok(AngleModel { first: 0, theta, omega })
-}
-
-/// A not-a-knot cubic spline y(t) (the `scipy.interpolate.CubicSpline` default; a parabola
-/// through three points), stored as the second derivatives at the knots.
-#[derive(Debug, Clone)]
-pub struct Spline {
-    t: Vec<f64>,
-    y: Vec<f64>,
-    m: Vec<f64>,
-}
-
-impl Spline {
-    /// Through (t[i], y[i]), t strictly increasing, at least 3 knots (checked by the caller).
-    pub fn not_a_knot(t: &[f64], y: &[f64]) -> Spline {
-        let n = t.len();
-        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-        let d: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / h[i]).collect();
-        let mut m = vec![0.0; n];
-        if n == 3 {
-            let c = 6.0 * (d[1] - d[0]) / (3.0 * (h[0] + h[1]));
-            m.fill(c);
-            return Spline { t: t.to_vec(), y: y.to_vec(), m };
-        }
-        // interior rows h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = 6 (d[i] - d[i-1]),
-        // i = 1..n-2, with M[0] and M[n-1] eliminated by the not-a-knot conditions (a continuous
-        // third derivative at t[1] and t[n-2]); the reduced system stays diagonally dominant.
-        let k = n - 2;
-        let (mut lo, mut di, mut up, mut rhs) = (vec![0.0; k], vec![0.0; k], vec![0.0; k], vec![0.0; k]);
-        for r in 0..k {
-            let i = r + 1;
-            lo[r] = h[i - 1];
-            di[r] = 2.0 * (h[i - 1] + h[i]);
-            up[r] = h[i];
-            rhs[r] = 6.0 * (d[i] - d[i - 1]);
-        }
-        // M0 = ((h0 + h1) M1 - h0 M2) / h1
-        di[0] += h[0] * (h[0] + h[1]) / h[1];
-        up[0] -= h[0] * h[0] / h[1];
-        // M[n-1] = ((h[n-3] + h[n-2]) M[n-2] - h[n-2] M[n-3]) / h[n-3]
-        let (a, b) = (h[n - 3], h[n - 2]);
-        di[k - 1] += b * (a + b) / a;
-        lo[k - 1] -= b * b / a;
-        // Thomas algorithm
-        for r in 1..k {
-            let w = lo[r] / di[r - 1];
-            di[r] -= w * up[r - 1];
-            rhs[r] -= w * rhs[r - 1];
-        }
-        m[k] = rhs[k - 1] / di[k - 1];
-        for r in (0..k - 1).rev() {
-            m[r + 1] = (rhs[r] - up[r] * m[r + 2]) / di[r];
-        }
-        m[0] = ((h[0] + h[1]) * m[1] - h[0] * m[2]) / h[1];
-        m[n - 1] = ((a + b) * m[n - 2] - b * m[n - 3]) / a;
-        Spline { t: t.to_vec(), y: y.to_vec(), m }
-    }
-
-    /// (y, dy/dt) at `s`; outside the knots the end pieces are extended. `seg` is a hint (the
-    /// piece of the previous call) for monotone sweeps.
-    pub fn eval(&self, s: f64, seg: &mut usize) -> (f64, f64) {
-        let n = self.t.len();
-        while *seg + 2 < n && s > self.t[*seg + 1] {
-            *seg += 1;
-        }
-        while *seg > 0 && s < self.t[*seg] {
-            *seg -= 1;
-        }
-        let i = *seg;
-        let h = self.t[i + 1] - self.t[i];
-        let (a, b) = (self.t[i + 1] - s, s - self.t[i]);
-        let (m0, m1) = (self.m[i], self.m[i + 1]);
-        let y = (m0 * a * a * a + m1 * b * b * b) / (6.0 * h) + (self.y[i] / h - m0 * h / 6.0) * a + (self.y[i + 1] / h - m1 * h / 6.0) * b;
-        let dy = (-m0 * a * a + m1 * b * b) / (2.0 * h) + (self.y[i + 1] - self.y[i]) / h - (m1 - m0) * h / 6.0;
-        (y, dy)
-    }
 }
 
 /// Checks pulse times (s): finite, strictly increasing, at least 3.
@@ -214,7 +140,8 @@ pub fn samples_per_revolution(model: &AngleModel, fs: f64, spr: Option<i64>) -> 
     let fmin = model.omega.iter().copied().fold(f64::INFINITY, f64::min);
     let need = transition_width(fs) / fmin;
     match spr {
-        None => Ok((fs / fmin).ceil().max(2.0) as usize),
+        // a relative 1e-12 below, so that a spline's round-off on a whole fs / f_r,min adds no step
+        None => Ok((fs / fmin * (1.0 - 1e-12)).ceil().max(2.0) as usize),
         Some(s) if s >= 2 && s as f64 > need => Ok(s as usize),
         Some(s) => Err(GearError::count(
             "samples_per_revolution",
@@ -247,7 +174,13 @@ pub(crate) fn bessel_i0(x: f64) -> f64 {
     sum
 }
 
-fn kaiser_table() -> Vec<f64> {
+/// The Kaiser table, computed once per process (it depends only on the constants).
+fn kaiser_table() -> &'static [f64] {
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(compute_kaiser_table)
+}
+
+fn compute_kaiser_table() -> Vec<f64> {
     let h = HALF_WIDTH as f64;
     let norm = bessel_i0(BETA);
     (0..=HALF_WIDTH * WINDOW_STEPS + 1)
@@ -322,11 +255,12 @@ pub fn order_track(x: &[f64], fs: f64, model: &AngleModel, spr: Option<i64>, mem
     let k_start = (theta[0] * spr as f64).ceil().max(0.0) as usize;
     let last = theta[theta.len() - 1];
     let dt = 1.0 / fs;
+    let inv_spr = 1.0 / spr as f64;
     for k in k_start.. {
         if (k - k_start) % 65536 == 0 && cancel() {
             return Err(GearError::Cancelled);
         }
-        let target = k as f64 / spr as f64;
+        let target = k as f64 * inv_spr;
         if target > last {
             break;
         }
@@ -361,32 +295,25 @@ pub fn order_track(x: &[f64], fs: f64, model: &AngleModel, spr: Option<i64>, mem
     // pass 2: the interpolation
     let table = kaiser_table();
     let (values, min_cutoff) = if fixed {
-        let poly = polyphase(&table);
-        (dispatch_fixed(x, &time, &poly), MAX_CUTOFF * fs)
+        (dispatch_fixed(x, &time, polyphase()), MAX_CUTOFF * fs)
     } else {
         let cutoff: Vec<f64> = rate.iter().map(|f_r| (0.5 * spr as f64 * f_r - half_transition).min(MAX_CUTOFF * fs)).collect();
-        let values = time.iter().zip(&cutoff).map(|(u, fc)| varying(x, &table, *u, 2.0 * fc / fs)).collect();
+        let values = time.iter().zip(&cutoff).map(|(u, fc)| varying(x, table, *u, 2.0 * fc / fs)).collect();
         (values, cutoff.iter().copied().fold(f64::INFINITY, f64::min))
     };
     time.iter_mut().for_each(|u| *u /= fs);
     Ok(Tracked { values, time, first, samples_per_revolution: spr, min_cutoff })
 }
 
-/// The fixed-cut-off (0.45 fs) polyphase table: row p holds kappa(p / PHASES + H - 1 - j),
-/// j = 0..2H, followed by its difference to row p + 1 (linear interpolation between phases).
-fn polyphase(table: &[f64]) -> Vec<f64> {
-    let (h, taps) = (HALF_WIDTH, 2 * HALF_WIDTH);
-    let a = 2.0 * MAX_CUTOFF;
-    let row = |p: usize| -> Vec<f64> { (0..taps).map(|j| kernel(table, a, p as f64 / PHASES as f64 + (h - 1) as f64 - j as f64)).collect() };
-    let mut out = Vec::with_capacity(PHASES * taps * 2);
-    let mut cur = row(0);
-    for p in 0..PHASES {
-        let next = row(p + 1);
-        out.extend_from_slice(&cur);
-        out.extend(next.iter().zip(&cur).map(|(b, a)| b - a));
-        cur = next;
-    }
-    out
+/// The fixed-cut-off (0.45 fs) polyphase table: row p = 0..=PHASES holds kappa(p / PHASES + H - 1 - j),
+/// j = 0..2H (linear interpolation between adjacent rows), computed once per process.
+fn polyphase() -> &'static [f64] {
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let (h, taps) = (HALF_WIDTH, 2 * HALF_WIDTH);
+        let (table, a) = (kaiser_table(), 2.0 * MAX_CUTOFF);
+        (0..=PHASES).flat_map(|p| (0..taps).map(move |j| kernel(table, a, p as f64 / PHASES as f64 + (h - 1) as f64 - j as f64))).collect()
+    })
 }
 
 fn dispatch_fixed(x: &[f64], positions: &[f64], poly: &[f64]) -> Vec<f64> {
@@ -408,29 +335,44 @@ fn fixed_baseline(x: &[f64], positions: &[f64], poly: &[f64]) -> Vec<f64> {
     fixed_body(x, positions, poly)
 }
 
-/// y_k = sum_j x[floor(u_k) - H + 1 + j] (c_p[j] + alpha dc_p[j]), p + alpha = PHASES frac(u_k).
+/// y_k = sum_j x[floor(u_k) - H + 1 + j] ((1 - alpha) c_p[j] + alpha c_p+1[j]), p + alpha = PHASES frac(u_k).
+/// A plain loop (no closure), so that the AVX2 copy's target feature reaches the inner loop;
+/// the rows of the output two steps ahead are prefetched (the table's rows are visited in no
+/// order, and a miss costs more than the 2H multiply-adds).
 #[inline(always)]
 fn fixed_body(x: &[f64], positions: &[f64], poly: &[f64]) -> Vec<f64> {
     const TAPS: usize = 2 * HALF_WIDTH;
-    positions
-        .iter()
-        .map(|&u| {
-            let base = u as usize;
-            let pf = (u - base as f64) * PHASES as f64;
-            let p = (pf as usize).min(PHASES - 1);
-            let alpha = pf - p as f64;
-            let seg: &[f64; TAPS] = x[base + 1 - HALF_WIDTH..base + 1 + HALF_WIDTH].try_into().expect("2H samples");
-            let row: &[f64; 2 * TAPS] = poly[p * 2 * TAPS..(p + 1) * 2 * TAPS].try_into().expect("one row");
-            let mut acc = [0.0f64; 8];
-            for c in 0..TAPS / 8 {
-                for l in 0..8 {
-                    let j = c * 8 + l;
-                    acc[l] += seg[j] * (row[j] + alpha * row[TAPS + j]);
-                }
+    let phase = |u: f64| {
+        let base = u as usize;
+        let pf = (u - base as f64) * PHASES as f64;
+        let p = (pf as usize).min(PHASES - 1);
+        (base, p, pf - p as f64)
+    };
+    let mut out = Vec::with_capacity(positions.len());
+    for (k, &u) in positions.iter().enumerate() {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(&ahead) = positions.get(k + 2) {
+            let (_, p, _) = phase(ahead);
+            let row = &poly[p * TAPS..(p + 2) * TAPS];
+            for line in row.chunks(8) {
+                // SAFETY: a prefetch is a hint on a valid address; it reads nothing.
+                unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(line.as_ptr().cast()) };
             }
-            ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
-        })
-        .collect()
+        }
+        let (base, p, alpha) = phase(u);
+        let seg: &[f64; TAPS] = x[base + 1 - HALF_WIDTH..base + 1 + HALF_WIDTH].try_into().expect("2H samples");
+        let rows: &[f64; 2 * TAPS] = poly[p * TAPS..(p + 2) * TAPS].try_into().expect("two rows");
+        let beta = 1.0 - alpha;
+        let mut acc = [0.0f64; 8];
+        for c in 0..TAPS / 8 {
+            for l in 0..8 {
+                let j = c * 8 + l;
+                acc[l] += seg[j] * (beta * rows[j] + alpha * rows[TAPS + j]);
+            }
+        }
+        out.push(((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])));
+    }
+    out
 }
 
 /// One output of the varying cut-off a = 2 f_c / fs: the kernel evaluated at each tap, sin(pi a d_j)
@@ -476,21 +418,6 @@ mod tests {
         let rpm = t.iter().map(|t| 60.0 * (20.0 + 5.0 * t)).collect();
         let x = t.iter().map(|t| (2.0 * PI * 25.0 * (20.0 * t + 2.5 * t * t)).cos()).collect();
         (rpm, x)
-    }
-
-    #[test]
-    fn the_spline_reproduces_a_cubic_and_a_parabola_through_three_points() {
-        let t = [0.0, 0.3, 0.7, 1.2, 2.0, 2.1];
-        let f = |s: f64| 1.0 + 2.0 * s - 0.5 * s * s + 0.25 * s * s * s;
-        let y: Vec<f64> = t.iter().map(|s| f(*s)).collect();
-        let sp = Spline::not_a_knot(&t, &y);
-        let mut seg = 0;
-        for s in [0.1, 0.5, 1.0, 1.9, 2.05] {
-            let (v, dv) = sp.eval(s, &mut seg);
-            assert!((v - f(s)).abs() < 1e-12 && (dv - (2.0 - s + 0.75 * s * s)).abs() < 1e-11, "{s}");
-        }
-        let sp = Spline::not_a_knot(&[0.0, 1.0, 3.0], &[0.0, 1.0, 9.0]);
-        assert!((sp.eval(2.0, &mut 0).0 - 4.0).abs() < 1e-12);
     }
 
     #[test]
@@ -541,10 +468,33 @@ mod tests {
         let x: Vec<f64> = t.iter().map(|t| (2.0 * PI * 25.0 * (20.0 * t + t * t)).cos()).collect();
         let m = angle_from_speed(&rpm, n, FS).unwrap();
         for spr in [None, Some(512)] {
-            let t0 = std::time::Instant::now();
-            let tr = order_track(&x, FS, &m, spr, 1e10, &|| false).unwrap();
-            eprintln!("{spr:?}: {} outputs in {:?}", tr.values.len(), t0.elapsed());
+            let best = (0..10)
+                .map(|_| {
+                    let t0 = std::time::Instant::now();
+                    let _ = order_track(&x, FS, &m, spr, 1e10, &|| false).unwrap();
+                    t0.elapsed()
+                })
+                .min();
+            eprintln!("{spr:?}: total {best:?}");
         }
+        let tr = order_track(&x, FS, &m, None, 1e10, &|| false).unwrap();
+        let pos: Vec<f64> = tr.time.iter().map(|t| t * FS).collect();
+        let best = (0..10)
+            .map(|_| {
+                let t0 = std::time::Instant::now();
+                let _ = dispatch_fixed(&x, &pos, polyphase());
+                t0.elapsed()
+            })
+            .min();
+        eprintln!("pass 2 of {} outputs: {best:?}", pos.len());
+        let best = (0..10)
+            .map(|_| {
+                let t0 = std::time::Instant::now();
+                let _ = angle_from_speed(&rpm, n, FS).unwrap();
+                t0.elapsed()
+            })
+            .min();
+        eprintln!("angle model: {best:?}");
     }
 
     #[test]

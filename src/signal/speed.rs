@@ -6,7 +6,8 @@
 
 use super::analytic::analytic_signal;
 use super::envelope::check_band;
-use super::order::{Spline, bessel_i0};
+use super::order::bessel_i0;
+use super::spline::Spline;
 use super::spectrum::Window;
 use super::tfr::check_memory;
 use super::{check_fs, check_signal};

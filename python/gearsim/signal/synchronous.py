@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -12,6 +12,7 @@ from .. import _core
 from .. import _validate as v
 from ..errors import ParameterError
 from ._args import _frequencies, _one_revolution, _signal
+from .order import order_track
 from .spectral import Spectrum, spectrum
 
 if TYPE_CHECKING:
@@ -42,11 +43,44 @@ class TimeSynchronousAverage:
         return self.angle / (2 * np.pi * self.rotation_frequency)
 
 
-def tsa(x: np.ndarray, fs: float, rotation_frequency: float) -> TimeSynchronousAverage:
-    """Time-synchronous average over the complete revolutions of a constant-speed record.
+def tsa(x: np.ndarray, fs: float, rotation_frequency: float | None = None, *, tacho: np.ndarray | None = None,
+        pulses_per_revolution: int = 1, samples_per_revolution: int | None = None,
+        method: Literal["angle"] = "angle") -> TimeSynchronousAverage:
+    """Time-synchronous average over the complete revolutions of a record, at constant speed
+    (``rotation_frequency``) or at varying speed (``tacho``).
 
-    When a revolution is not a whole number of samples, every revolution is resampled onto
-    ceil(fs / rotation_frequency) points by cubic (Catmull-Rom) interpolation.
+    At constant speed, when a revolution is not a whole number of samples, every revolution
+    is resampled onto ceil(fs / rotation_frequency) points by cubic (Catmull-Rom)
+    interpolation. With ``tacho``, the record is order-tracked (:func:`gearsim.order_track`:
+    the spline angle through the pulses, windowed-sinc interpolation at constant angle steps
+    from the first pulse), cut into its whole revolutions and averaged (``method="angle"``,
+    docs/signal.md §16). MATLAB's ``tsa``, which resamples each cycle uniformly in time
+    between its pulses (``method="cycle"``), assumes a constant speed within each cycle and
+    errs by 18 % on a 1200 -> 2400 rpm run-up over 4 s: it is not provided.
+
+    Parameters
+    ----------
+    x : array_like
+        Record (any unit), sample 0 at t = 0.
+    fs : float
+        Sampling frequency (Hz).
+    rotation_frequency : float, optional
+        Constant shaft frequency (Hz, below fs/4); None with ``tacho``.
+    tacho : array_like, optional
+        Tachometer pulse times (s, strictly increasing, at least 3), for a varying speed.
+    pulses_per_revolution : int
+        Pulses per revolution of ``tacho`` (>= 1).
+    samples_per_revolution : int, optional
+        Points per revolution with ``tacho``; default ceil(fs / f_r,min) (f_r,min the slowest
+        shaft frequency, Hz).
+    method : {"angle"}
+        How the revolutions are resampled with ``tacho`` (order tracking).
+
+    Returns
+    -------
+    TimeSynchronousAverage
+        With ``tacho``, ``rotation_frequency`` is the mean shaft frequency over the
+        revolutions averaged (Hz) and ``resampled`` is True.
 
     Examples
     --------
@@ -55,7 +89,38 @@ def tsa(x: np.ndarray, fs: float, rotation_frequency: float) -> TimeSynchronousA
     >>> a = gearsim.tsa(x, 20000.0, 40.0)
     >>> a.average.shape, a.revolutions
     ((500,), 40)
+
+    From the pulses of a run-up, 20 -> 30 Hz:
+
+    >>> t = np.arange(40000) / 20000.0
+    >>> theta = 20 * t + 2.5 * t**2                                  # rev
+    >>> pulses = 2 * np.arange(50) / (20 + np.sqrt(400 + 10 * np.arange(50)))  # theta = 0, 1, 2, ... rev
+    >>> a = gearsim.tsa(np.cos(2 * np.pi * 25 * theta), 20000.0, tacho=pulses, samples_per_revolution=500)
+    >>> a.revolutions, bool(np.max(np.abs(a.average - np.cos(25 * a.angle))) < 1e-4)
+    (47, True)
     """
+    v.choice("method", method, ("angle",))
+    if tacho is not None:
+        if rotation_frequency is not None:
+            raise ParameterError(f"rotation_frequency = {rotation_frequency!r} is out of range: None when tacho is "
+                                 "given (pass rotation_frequency for a constant speed or tacho, not both)")
+        tracked = order_track(x, fs, tacho=tacho, pulses_per_revolution=pulses_per_revolution,
+                              samples_per_revolution=samples_per_revolution)
+        rows = tracked.whole_revolutions()
+        if rows.shape[0] < 1:
+            raise ParameterError(f"tacho spans {tracked.values.size / tracked.samples_per_revolution:.3g} "
+                                 "revolutions inside the record: at least one whole revolution is needed")
+        spr = tracked.samples_per_revolution
+        start = -tracked.first % spr
+        span = tracked.time[start + rows.size - 1] - tracked.time[start] + 1.0 / fs
+        mean_rate = rows.shape[0] / span
+        return TimeSynchronousAverage(np.ascontiguousarray(rows.mean(axis=0)), int(rows.shape[0]), True, float(mean_rate))
+    if rotation_frequency is None:
+        raise ParameterError("rotation_frequency = None is out of range: a shaft frequency (Hz) when tacho is None "
+                             "(pass rotation_frequency for a constant speed or tacho pulse times)")
+    if samples_per_revolution is not None:
+        raise ParameterError(f"samples_per_revolution = {samples_per_revolution!r} is out of range: None at "
+                             "constant speed (fs / rotation_frequency points per revolution); use it with tacho")
     x = _signal(x)
     fs, f = _frequencies(fs, rotation_frequency=rotation_frequency)
     if f["rotation_frequency"] >= fs / 4:
