@@ -1,4 +1,4 @@
-"""Benchmark gearsim's transforms and kurtogram: tftb, stockwell, PyWavelets, PySDKit, openconmo.
+"""Benchmark gearsim's transforms, kurtogram and order tracking: tftb, stockwell, PyWavelets, PySDKit, openconmo, SciPy.
 
 One 0.1 s record at 20 kHz (N = 2000) of a synthetic gear signal (harmonics at 1-5 kHz
 plus white noise) goes through three cases:
@@ -22,6 +22,14 @@ plus white noise) goes through three cases:
    Agreement is max |difference| over the map. PySDKit follows the published algorithm
    (round-off); openconmo subtracts means in place on views of its branches, so its map
    differs by about 1e-5 (same best cell).
+5. Order tracking, 10 s at 20 kHz of a run-up 1200 -> 2400 rpm (shaft 20 -> 40 Hz, orders 25,
+   50 and 75 plus noise), from the exact speed array onto the default 1000 samples per
+   revolution (300k angle steps): ``gearsim.order_track`` against SciPy on the same grid,
+   ``scipy.interpolate.CubicSpline`` through the samples, and the classical computed order
+   tracking, ``scipy.signal.resample_poly`` to 8 fs (its Kaiser anti-alias FIR) and linear
+   interpolation (``np.interp``) at the same step times. Agreement is each peer's max
+   |difference| from gearsim and every tool's RMS error against the exact angle samples
+   (relative to the signal's RMS).
 
 gearsim runs on one core (``RAYON_NUM_THREADS=1`` and the BLAS/OpenMP thread counts are
 set before anything is imported) and again with ``n_threads=2``. Each time is the median
@@ -191,6 +199,46 @@ def case_kurtogram(gs, reps, peer_reps):
     return rows
 
 
+ORDER_DURATION = 10.0
+
+
+def run_up_signal(duration=ORDER_DURATION, fs=FS):
+    """theta = 20 t + t^2 rev (20 -> 40 Hz over 10 s): orders 25, 50, 75; returns
+    the record, the speed (rpm) and the noise-free signal as a function of theta (rev)."""
+    t = np.arange(int(duration * fs)) / fs
+    clean = lambda th: sum(a * np.cos(2 * np.pi * h * th + 0.4 * h) for h, a in ((25, 1.0), (50, 0.5), (75, 0.3)))
+    theta = 20 * t + t**2
+    x = clean(theta)
+    return x, 60 * (20 + 2 * t), clean
+
+
+def case_order_track(gs, reps, peer_reps):
+    from scipy.interpolate import CubicSpline
+    from scipy.signal import resample_poly
+
+    x, rpm, clean = run_up_signal()
+    t = np.arange(x.size) / FS
+    med, ts, tr = timed(lambda: gs.order_track(x, FS, speed=rpm), reps)
+    exact = clean(tr.angle / (2 * np.pi))
+    scale = float(np.sqrt(np.mean(exact**2)))
+
+    def error(y):
+        return float(np.sqrt(np.mean((y - exact) ** 2))) / scale
+
+    rows = [row(case="order_track", tool="gearsim (1 thr)", time_s=med, times_s=ts,
+                agreement=f"RMS error {error(tr.values):.2g} ({tr.values.size} steps)", rms_error=error(tr.values))]
+    peers = {"scipy CubicSpline": lambda: CubicSpline(t, x)(tr.time),
+             "scipy resample_poly 8x + np.interp": lambda: np.interp(tr.time, np.arange(8 * x.size) / (8 * FS),
+                                                                     resample_poly(x, 8, 1))}
+    for name, call in peers.items():
+        med, ts, y = timed(call, peer_reps)
+        diff = float(np.abs(y - tr.values).max())
+        rows.append(row(case="order_track", tool=name, time_s=med, times_s=ts,
+                        agreement=f"max |diff| = {diff:.2g}, RMS error {error(y):.2g}", agreement_value=diff,
+                        rms_error=error(y)))
+    return rows
+
+
 def print_table(rows):
     base = {}
     print(f"\n{'case':<12} {'tool':<40} {'median time':>12} {'peer/gearsim':>17}  agreement")
@@ -224,7 +272,8 @@ def main(argv=None):
     rows = (case_spwvd(gearsim, x, reps, slow_peer)
             + case_stransform(gearsim, x, reps, fast_peer)
             + case_cwt(gearsim, x, reps, fast_peer)
-            + case_kurtogram(gearsim, reps, fast_peer))
+            + case_kurtogram(gearsim, reps, fast_peer)
+            + case_order_track(gearsim, reps, fast_peer))
     print_table(rows)
     if args.json:
         meta = {"gearsim": gearsim.__version__, "build_profile": profile,

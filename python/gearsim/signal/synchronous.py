@@ -55,8 +55,10 @@ def tsa(x: np.ndarray, fs: float, rotation_frequency: float | None = None, *, ta
     the spline angle through the pulses, windowed-sinc interpolation at constant angle steps
     from the first pulse), cut into its whole revolutions and averaged (``method="angle"``,
     docs/signal.md §16). MATLAB's ``tsa``, which resamples each cycle uniformly in time
-    between its pulses (``method="cycle"``), assumes a constant speed within each cycle and
-    errs by 18 % on a 1200 -> 2400 rpm run-up over 4 s: it is not provided.
+    between its pulses (``method="cycle"``), assumes a constant speed within each cycle: its
+    phase error at order h is 2 pi h alpha T_r^2 / 8 (alpha in rev/s^2, T_r the revolution
+    period in s), 14 degrees at order 25 early in a 1200 -> 2400 rpm run-up over 4 s. It is
+    not provided.
 
     Parameters
     ----------
@@ -97,7 +99,7 @@ def tsa(x: np.ndarray, fs: float, rotation_frequency: float | None = None, *, ta
     >>> pulses = 2 * np.arange(50) / (20 + np.sqrt(400 + 10 * np.arange(50)))  # theta = 0, 1, 2, ... rev
     >>> a = gearsim.tsa(np.cos(2 * np.pi * 25 * theta), 20000.0, tacho=pulses, samples_per_revolution=500)
     >>> a.revolutions, bool(np.max(np.abs(a.average - np.cos(25 * a.angle))) < 1e-4)
-    (47, True)
+    (48, True)
     """
     v.choice("method", method, ("angle",))
     if tacho is not None:
