@@ -293,12 +293,12 @@ pub fn order_track(x: &[f64], fs: f64, model: &AngleModel, spr: Option<i64>, mem
         return Err(GearError::Cancelled);
     }
     // pass 2: the interpolation
-    let table = kaiser_table();
     let (values, min_cutoff) = if fixed {
         (dispatch_fixed(x, &time, polyphase()), MAX_CUTOFF * fs)
     } else {
+        let rows = window_rows();
         let cutoff: Vec<f64> = rate.iter().map(|f_r| (0.5 * spr as f64 * f_r - half_transition).min(MAX_CUTOFF * fs)).collect();
-        let values = time.iter().zip(&cutoff).map(|(u, fc)| varying(x, table, *u, 2.0 * fc / fs)).collect();
+        let values = time.iter().zip(&cutoff).map(|(u, fc)| varying(x, rows, *u, 2.0 * fc / fs)).collect();
         (values, cutoff.iter().copied().fold(f64::INFINITY, f64::min))
     };
     time.iter_mut().for_each(|u| *u /= fs);
@@ -375,25 +375,54 @@ fn fixed_body(x: &[f64], positions: &[f64], poly: &[f64]) -> Vec<f64> {
     out
 }
 
-/// One output of the varying cut-off a = 2 f_c / fs: the kernel evaluated at each tap, sin(pi a d_j)
-/// by rotation (one sin/cos per output).
-fn varying(x: &[f64], table: &[f64], u: f64, a: f64) -> f64 {
+/// The Kaiser window alone at the polyphase grid: row p = 0..=PHASES holds w(p / PHASES + H - 1 - j),
+/// j = 0..2H, computed once per process (the varying cut-off's kernel is sinc times this row).
+fn window_rows() -> &'static [f64] {
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let (h, taps, table) = (HALF_WIDTH, 2 * HALF_WIDTH, kaiser_table());
+        (0..=PHASES).flat_map(|p| (0..taps).map(move |j| window(table, p as f64 / PHASES as f64 + (h - 1) as f64 - j as f64))).collect()
+    })
+}
+
+/// One output of the varying cut-off a = 2 f_c / fs: sin(pi a d_j) / (pi d_j) times the window
+/// row of the output's phase. The sines come from four interleaved rotations by 4 pi a (one
+/// sin/cos per output, no serial chain through all 2H taps); the centre tap d = 0 reads a.
+fn varying(x: &[f64], rows: &[f64], u: f64, a: f64) -> f64 {
+    const TAPS: usize = 2 * HALF_WIDTH;
     let h = HALF_WIDTH;
     let base = u as usize;
-    let d0 = u - base as f64 + (h - 1) as f64;
-    let seg = &x[base + 1 - h..base + 1 + h];
-    let (mut sn, mut cs) = (PI * a * d0).sin_cos();
+    let frac = u - base as f64;
+    let d0 = frac + (h - 1) as f64;
+    let pf = frac * PHASES as f64;
+    let p = (pf as usize).min(PHASES - 1);
+    let (alpha, beta) = (pf - p as f64, 1.0 - (pf - p as f64));
+    let w: &[f64; 2 * TAPS] = rows[p * TAPS..(p + 2) * TAPS].try_into().expect("two rows");
+    let seg: &[f64; TAPS] = x[base + 1 - h..base + 1 + h].try_into().expect("2H samples");
     let (sd, cd) = (PI * a).sin_cos();
-    let mut acc = 0.0;
-    for (j, xv) in seg.iter().enumerate() {
-        let d = d0 - j as f64;
-        let kv = if d.abs() < 1e-12 { a } else { sn / (PI * d) };
-        acc += xv * kv * window(table, d);
-        let ns = sn * cd - cs * sd;
-        cs = cs * cd + sn * sd;
-        sn = ns;
+    let (mut sn, mut cs) = ([0.0f64; 4], [0.0f64; 4]);
+    (sn[0], cs[0]) = (PI * a * d0).sin_cos();
+    for l in 1..4 {
+        // sin/cos of pi a (d0 - l): one step back from lane l - 1
+        sn[l] = sn[l - 1] * cd - cs[l - 1] * sd;
+        cs[l] = cs[l - 1] * cd + sn[l - 1] * sd;
     }
-    acc
+    let (s4, c4) = (4.0 * PI * a).sin_cos();
+    let mut acc = [0.0f64; 4];
+    for c in 0..TAPS / 4 {
+        for l in 0..4 {
+            let j = 4 * c + l;
+            let d = d0 - j as f64;
+            let centre = d.abs() < 1e-12;
+            let num = if centre { a } else { sn[l] };
+            let den = if centre { 1.0 } else { PI * d };
+            acc[l] += seg[j] * (num / den) * (beta * w[j] + alpha * w[TAPS + j]);
+            let ns = sn[l] * c4 - cs[l] * s4;
+            cs[l] = cs[l] * c4 + sn[l] * s4;
+            sn[l] = ns;
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// Checks an order (cycles per revolution) against the Nyquist order spr / 2.
