@@ -211,7 +211,7 @@ fn kernel(table: &[f64], a: f64, d: f64) -> f64 {
 
 /// Inverse of the cubic Hermite angle on one sample interval: s in [0, 1] with theta(s) = target
 /// (w0, w1 in rev per sample). Two simplified-Newton steps with the chord slope th1 - th0: the
-/// slope changes by |w1 - w0| / w0 across a sample (5e-5 on a 1200 -> 2400 rpm/s run-up), so
+/// slope changes by |w1 - w0| / w0 across a sample (5e-5 on a 1200 -> 2400 rpm run-up over 1 s), so
 /// each step shrinks the error by that factor, from a first guess already within it.
 #[inline]
 fn invert(th0: f64, th1: f64, w0: f64, w1: f64, target: f64) -> f64 {
@@ -292,14 +292,27 @@ pub fn order_track(x: &[f64], fs: f64, model: &AngleModel, spr: Option<i64>, mem
     if cancel() {
         return Err(GearError::Cancelled);
     }
-    // pass 2: the interpolation
-    let (values, min_cutoff) = if fixed {
-        (dispatch_fixed(x, &time, polyphase()), MAX_CUTOFF * fs)
+    // pass 2: the interpolation, in chunks between which Ctrl-C is seen
+    const CHUNK: usize = 1 << 16;
+    let mut values = Vec::with_capacity(time.len());
+    let min_cutoff = if fixed {
+        for chunk in time.chunks(CHUNK) {
+            values.extend(dispatch_fixed(x, chunk, polyphase()));
+            if cancel() {
+                return Err(GearError::Cancelled);
+            }
+        }
+        MAX_CUTOFF * fs
     } else {
         let rows = window_rows();
-        let cutoff: Vec<f64> = rate.iter().map(|f_r| (0.5 * spr as f64 * f_r - half_transition).min(MAX_CUTOFF * fs)).collect();
-        let values = time.iter().zip(&cutoff).map(|(u, fc)| varying(x, rows, *u, 2.0 * fc / fs)).collect();
-        (values, cutoff.iter().copied().fold(f64::INFINITY, f64::min))
+        let cutoff = |f_r: f64| (0.5 * spr as f64 * f_r - half_transition).min(MAX_CUTOFF * fs);
+        for (chunk, rates) in time.chunks(CHUNK).zip(rate.chunks(CHUNK)) {
+            values.extend(chunk.iter().zip(rates).map(|(u, f_r)| varying(x, rows, *u, 2.0 * cutoff(*f_r) / fs)));
+            if cancel() {
+                return Err(GearError::Cancelled);
+            }
+        }
+        cutoff(rate.iter().copied().fold(f64::INFINITY, f64::min))
     };
     time.iter_mut().for_each(|u| *u /= fs);
     Ok(Tracked { values, time, first, samples_per_revolution: spr, min_cutoff })
