@@ -26,6 +26,9 @@ mod _core {
     // the fault bands of a mesh and their metrics (docs/signal.md §16)
     #[pymodule_export]
     use super::signal::{band_metrics, fault_bands};
+    // order tracking and tacho-less speed (docs/signal.md §19-20)
+    #[pymodule_export]
+    use super::signal::{check_order, estimate_speed, order_track};
     #[pymodule_export]
     use super::runtime::{check_option, options};
     #[pymodule_export]

@@ -22,18 +22,30 @@ options! {
 /// bins wide, so that the mask keeps at least two lines and the envelope has a spectrum. The
 /// edges are allowed, so a kurtogram cell touching 0 Hz or fs/2 can be passed as it is.
 pub fn check_band(band: (f64, f64), fs: f64, n: usize) -> Result<()> {
+    band_within(band, fs, n, true)
+}
+
+/// As `check_band`, the edges excluded: 0 < f1 < f2 < fs/2 (a band that follows a line of
+/// nonzero frequency).
+pub fn check_open_band(band: (f64, f64), fs: f64, n: usize) -> Result<()> {
+    band_within(band, fs, n, false)
+}
+
+fn band_within(band: (f64, f64), fs: f64, n: usize, edges: bool) -> Result<()> {
     let (f1, f2) = band;
     let nyquist = fs / 2.0;
     let min_width = 2.0 * fs / n as f64;
-    let ok = f1.is_finite() && f2.is_finite() && f1 >= 0.0 && f2 <= nyquist && f2 - f1 >= min_width;
+    let inside = if edges { f1 >= 0.0 && f2 <= nyquist } else { f1 > 0.0 && f2 < nyquist };
+    let ok = f1.is_finite() && f2.is_finite() && inside && f2 - f1 >= min_width;
     if ok {
         return Ok(());
     }
+    let le = if edges { "<=" } else { "<" };
     Err(GearError::count(
         "band",
         format!("({}, {})", real(f1), real(f2)),
         format!(
-            "(f1, f2) Hz with 0 <= f1 < f2 <= fs/2 = {} Hz and f2 - f1 >= 2 fs/N = {} Hz (N = {n} samples)",
+            "(f1, f2) Hz with 0 {le} f1 < f2 {le} fs/2 = {} Hz and f2 - f1 >= 2 fs/N = {} Hz (N = {n} samples)",
             real(nyquist),
             crate::error::general(min_width, 6)
         ),

@@ -1,7 +1,8 @@
 //! Signal processing for crack detection, independent of the gear model (any 1-D signal):
 //! spectra, the analytic signal, time-synchronous averaging, the residual and difference
 //! signals, the gear condition indicators, the envelope spectrum, spectral kurtosis and the
-//! cepstrum, the fault bands (docs/signal.md §2-5, §12-16).
+//! cepstrum, the fast kurtogram, the fault bands, order tracking at varying speed and the speed
+//! without a tachometer (docs/signal.md §2-5, §12-20).
 pub mod analytic;
 pub mod bands;
 pub mod cepstrum;
@@ -10,7 +11,10 @@ pub mod envelope;
 pub mod indicators;
 pub mod kurtogram;
 pub mod kurtosis;
+pub mod order;
 pub mod spectrum;
+pub mod spline;
+pub mod speed;
 pub mod tfr;
 pub mod tsa;
 
