@@ -14,7 +14,7 @@ NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.i
 def test_the_notebooks_are_there():
     assert [p.name for p in NOTEBOOKS] == ["01_mesh_stiffness.ipynb", "02_dynamic_response.ipynb",
                                            "03_crack_detection.ipynb", "04_real_gears.ipynb",
-                                           "06_nonlinear_dynamics.ipynb"]
+                                           "05_detection.ipynb", "06_nonlinear_dynamics.ipynb"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
