@@ -56,7 +56,6 @@ def test_period_doubling_window():
 
 
 def test_exports():
-    pytest.importorskip("xarray")
     b = gearsim.bifurcation(PAPER, "mesh_damping_ratio", [0.05, 0.07], record=4, settle=100)
     da = b.to_xarray()
     assert da.dims == ("mesh_damping_ratio", "section") and da.attrs["units"] == "m"

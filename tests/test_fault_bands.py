@@ -87,7 +87,6 @@ def test_the_sideband_energy_ratio_reads_the_fault_bands():
 
 
 def test_results_export_and_plot():
-    pytest.importorskip("xarray")
     import matplotlib
 
     matplotlib.use("Agg")

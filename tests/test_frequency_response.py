@@ -81,7 +81,6 @@ def test_a_crack_settles_and_records_whole_hunting_periods():
 
 
 def test_exports_and_plot():
-    pytest.importorskip("xarray")
     import matplotlib
 
     matplotlib.use("Agg")

@@ -135,7 +135,6 @@ def test_campbell_critical_speeds():
 
 
 def test_exports_and_plots():
-    pytest.importorskip("xarray")
     import matplotlib
 
     matplotlib.use("Agg")
